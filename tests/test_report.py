@@ -212,8 +212,9 @@ def test_latex_compiles(reports, tmp_path, name, lang):
     src = tmp_path / f"{name}_{lang}.tex"
     src.write_text(tex, encoding="utf-8")
     run = subprocess.run([exe, "-interaction=nonstopmode", "-halt-on-error", "-no-shell-escape",
-                          src.name], cwd=tmp_path, capture_output=True, text=True, timeout=120)
-    log = (tmp_path / f"{name}_{lang}.log").read_text(errors="replace")
+                          src.name], cwd=tmp_path, capture_output=True, timeout=120)
+    # pdflatex writes 8-bit (T1) bytes for non-ASCII text: read its log as Latin-1, never UTF-8
+    log = (tmp_path / f"{name}_{lang}.log").read_text(encoding="latin-1")
     assert run.returncode == 0, log[-3000:]
     assert (tmp_path / f"{name}_{lang}.pdf").stat().st_size > 10_000
     assert "Undefined control sequence" not in log
