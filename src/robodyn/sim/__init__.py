@@ -11,8 +11,8 @@
 
 Modules: kinematics (frames, Jacobians), dynamics (the simulator's plant
 model), cartesian (τ = Jᵀ F, Λ, μ, p), trajectory, control, integrate
-(`simulate`), plots and animate (Matplotlib; imported on use), commands (the
-`robodyn simulate | animate | wrench` subcommands).
+(`simulate`), plots and animate (Matplotlib; imported on use). The commands
+`robodyn simulate | animate | wrench` are in robodyn.cli.
 """
 from .cartesian import CartesianDynamics, joint_torques
 from .control import (PD, PID, ComputedTorque, ConstantTorque, Controller, PDGravity,

@@ -174,5 +174,18 @@ class CartesianDynamics:
                 f"{', '.join(self.row_names)} ({self.order} order)>")
 
 
-__all__ = ["CartesianDynamics", "joint_torques", "reorder_wrench", "BOOK_ROWS",
+def wrench_report(robot, q, force, order: str = "book", values=None) -> dict:
+    """τ = Jᵀ F at q for a tool wrench F, with the Jacobian and the tool pose (JSON-ready).
+
+    `robodyn eval --force` and `robodyn wrench` print this: keys "force", "order", "tau",
+    "jacobian" (6 x n, rows in `order`), "tool" (4 x 4 pose of the tool frame).
+    """
+    kin = Kinematics(robot, values)
+    J = kin.jacobian(q, order)
+    F = np.asarray(force, dtype=float)
+    return {"q": np.asarray(q, dtype=float).tolist(), "force": F.tolist(), "order": order,
+            "tau": (J.T @ F).tolist(), "jacobian": J.tolist(), "tool": kin.tool(q).tolist()}
+
+
+__all__ = ["CartesianDynamics", "wrench_report", "joint_torques", "reorder_wrench", "BOOK_ROWS",
            "CONVENTIONAL_ROWS"]

@@ -1,8 +1,10 @@
-"""Robot-description commands: `robodyn import-urdf`."""
+"""`robodyn import-urdf`: a URDF serial chain as a robot file."""
 from __future__ import annotations
 
 import sys
 from pathlib import Path
+
+from .common import UserError
 
 
 def register(subparsers) -> None:
@@ -23,10 +25,9 @@ def register(subparsers) -> None:
 
 
 def cmd_import_urdf(args) -> int:
-    from ..cli import UserError
-    from .parse import RobotFileError, loads
-    from .urdf import load_urdf
-    from .write import RobotWriteError, robot_to_yaml
+    from ..robot.parse import RobotFileError, loads
+    from ..robot.urdf import load_urdf
+    from ..robot.write import RobotWriteError, robot_to_yaml
 
     out = Path(args.output) if args.output else None
     if out is not None:

@@ -1,7 +1,6 @@
-"""The `robodyn simulate`, `robodyn animate` and `robodyn wrench` subcommands.
+"""`robodyn simulate` and `robodyn animate`: the arm moving under a controller, and pictures.
 
-Listed in robodyn.cli.COMMAND_MODULES; bad input raises cli.UserError (exit
-status 2, one message, nothing written).
+Bad input raises UserError (exit status 2, one message, nothing written).
 
     robodyn simulate FILE|NAME -o DIR [--duration T] [--rate HZ] [--q0 ..] [--qd0 ..]
         [--rtol R] [--atol A] [--method RK45|DOP853|Radau|..]
@@ -13,7 +12,6 @@ status 2, one message, nothing written).
         [--no-plots] [--animate [--frames N]]
     robodyn animate FILE|NAME --q Q1 .. -o out.png|out.gif [--to Q1 ..] [--duration T]
         [--csv trajectory.csv] [--frames N]
-    robodyn wrench FILE|NAME --q Q1 .. --force F1 .. F6 [--order book|conventional] [--json]
 """
 from __future__ import annotations
 
@@ -23,11 +21,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import cli
-from ..cli import UserError, parse_number
-from .control import CONTROLLERS
-from .integrate import DEFAULT_FRICTION_EPSILON, METHODS
-from .trajectory import KINDS
+from ..sim.control import CONTROLLERS
+from ..sim.integrate import DEFAULT_FRICTION_EPSILON, METHODS
+from ..sim.trajectory import KINDS
+from .common import UserError, load_robot, parse_numbers, parse_sets, parse_vector
 
 STILL_SUFFIXES = (".png", ".jpg", ".jpeg", ".pdf", ".svg")
 GAIN_KEYS = {"none": (), "pd": ("kp", "kd"), "pd-gravity": ("kp", "kd"),
@@ -107,47 +104,8 @@ def register(subparsers) -> None:
     a.add_argument("-o", "--output", required=True, metavar="FILE", help="out.png or out.gif")
     a.set_defaults(run=cmd_animate)
 
-    w = subparsers.add_parser(
-        "wrench", help="joint torques tau = J^T F of a tool wrench",
-        description="tau = J(q)^T F with J the geometric Jacobian of the tool frame (base "
-                    "coordinates). F = [tx ty tz fx fy fz] (book order, moment first) or "
-                    "[fx fy fz tx ty tz] (--order conventional).")
-    w.add_argument("robot")
-    w.add_argument("--q", nargs="+", required=True, metavar="Q")
-    w.add_argument("--force", nargs="+", required=True, metavar="F",
-                   help="six wrench components")
-    w.add_argument("--order", default="book", choices=["book", "conventional"])
-    w.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
-    w.add_argument("--json", action="store_true")
-    w.set_defaults(run=cmd_wrench)
-
 
 # -- helpers ------------------------------------------------------------------------
-def _numbers(option: str, items, count=None) -> np.ndarray | None:
-    """Numbers of an option (expressions like pi/2 allowed; inf and none for limits)."""
-    if items is None:
-        return None
-    if count is not None and len(items) not in ((count,) if isinstance(count, int) else count):
-        want = count if isinstance(count, int) else " or ".join(str(c) for c in count)
-        raise UserError(f"--{option}: expected {want} values, got {len(items)}")
-    out = []
-    for k, text in enumerate(items):
-        word = str(text).strip().lower()
-        if word in ("inf", "+inf", "-inf", "none"):
-            out.append(float("nan") if word == "none" else float(word))
-            continue
-        out.append(parse_number(f"--{option} value {k + 1}", text))
-    return np.array(out)
-
-
-def parse_force(items, order: str = "book") -> np.ndarray:
-    """Six numbers of --force, in the given order's meaning (UserError otherwise)."""
-    names = "tx ty tz fx fy fz" if order == "book" else "fx fy fz tx ty tz"
-    if len(items) != 6:
-        raise UserError(f"--force: expected 6 values ({names}), got {len(items)}")
-    return _numbers("force", items, 6)
-
-
 def _gains(controller: str, items, n: int) -> dict:
     allowed = GAIN_KEYS[controller]
     out = {}
@@ -159,7 +117,7 @@ def _gains(controller: str, items, n: int) -> dict:
         if key not in allowed:
             what = ", ".join(allowed) if allowed else "none"
             raise UserError(f"--gains {item!r}: controller {controller} takes gains {what}")
-        values = _numbers(f"gains {key}", [t for t in text.split(",") if t.strip()], (1, n))
+        values = parse_numbers(f"gains {key}", [t for t in text.split(",") if t.strip()], (1, n))
         if np.any(values < 0) or not np.all(np.isfinite(values)):
             raise UserError(f"--gains {item!r}: gains must be finite and not negative")
         out[key] = values[0] if values.size == 1 else values
@@ -175,7 +133,7 @@ def _out_dir(path: str) -> Path:
 
 def _models(robot, values):
     from ..numeric.base import NumericError
-    from .dynamics import JacobianDynamics
+    from ..sim.dynamics import JacobianDynamics
     try:
         return JacobianDynamics(robot, values)
     except NumericError as exc:
@@ -185,13 +143,13 @@ def _models(robot, values):
 # -- simulate ----------------------------------------------------------------------
 def build_controller(args, robot, numeric, values, q0):
     """The controller (and its reference) the simulate options describe."""
-    from . import control
-    from .trajectory import Setpoint, make_trajectory
+    from ..sim import control
+    from ..sim.trajectory import Setpoint, make_trajectory
     n = robot.n
     name = args.controller
     gains = _gains(name, args.gains, n)
-    target = cli.parse_vector("target", args.target, n, robot.joints)
-    via = ([cli.parse_vector("via", v, n, robot.joints) for v in args.via] if args.via else None)
+    target = parse_vector("target", args.target, n, robot.joints)
+    via = ([parse_vector("via", v, n, robot.joints) for v in args.via] if args.via else None)
     if args.trajectory and target is None:
         raise UserError(f"--trajectory {args.trajectory} needs --target (one value per joint)")
     if via is not None and not args.trajectory:
@@ -204,7 +162,7 @@ def build_controller(args, robot, numeric, values, q0):
         if target is not None or args.trajectory:
             raise UserError("--controller none follows no reference; drop --target/--trajectory "
                             "or choose a controller (pd, pd-gravity, pid, computed-torque, ...)")
-        tau = None if args.torque is None else _numbers("torque", args.torque, n)
+        tau = None if args.torque is None else parse_numbers("torque", args.torque, n)
         return control.ConstantTorque(n, tau), None
     # the reference
     if args.trajectory:
@@ -239,7 +197,7 @@ def build_controller(args, robot, numeric, values, q0):
         kp = gains.get("kp", 3 * w * w * d)
         ki = gains.get("ki", w ** 3 * d)
         kd = gains.get("kd", 3 * w * d)
-        limits = None if args.torque_limits is None else _numbers("torque-limits",
+        limits = None if args.torque_limits is None else parse_numbers("torque-limits",
                                                                   args.torque_limits, (1, n))
         aw = None if args.anti_windup == "none" else args.anti_windup
         if aw == "back-calculation" and limits is None:
@@ -252,13 +210,13 @@ def build_controller(args, robot, numeric, values, q0):
 
 
 def cmd_simulate(args) -> int:
-    from .integrate import simulate
-    robot = cli.load_robot(args.robot)
+    from ..sim.integrate import simulate
+    robot = load_robot(args.robot)
     n = robot.n
-    values = cli.parse_sets(robot, args.set)
+    values = parse_sets(robot, args.set)
     numeric = _models(robot, values)
-    q0 = cli.parse_vector("q0", args.q0, n, robot.joints)
-    qd0 = cli.parse_vector("qd0", args.qd0, n, robot.joints)
+    q0 = parse_vector("q0", args.q0, n, robot.joints)
+    qd0 = parse_vector("qd0", args.qd0, n, robot.joints)
     q0 = np.zeros(n) if q0 is None else q0
     qd0 = np.zeros(n) if qd0 is None else qd0
     for option, v in (("duration", args.duration), ("rate", args.rate), ("rtol", args.rtol),
@@ -270,11 +228,11 @@ def cmd_simulate(args) -> int:
     if args.friction_eps < 0:
         raise UserError(f"--friction-eps must not be negative, got {args.friction_eps:g}")
     torque_limits = (None if args.torque_limits is None
-                     else _numbers("torque-limits", args.torque_limits, (1, n)))
+                     else parse_numbers("torque-limits", args.torque_limits, (1, n)))
     if torque_limits is not None and np.any(torque_limits <= 0):
         raise UserError("--torque-limits must be positive")
-    lower = _numbers("lower", args.lower, n)
-    upper = _numbers("upper", args.upper, n)
+    lower = parse_numbers("lower", args.lower, n)
+    upper = parse_numbers("upper", args.upper, n)
     limits = None
     if lower is not None or upper is not None:
         lower = np.full(n, -np.inf) if lower is None else np.where(np.isnan(lower), -np.inf, lower)
@@ -310,13 +268,13 @@ def cmd_simulate(args) -> int:
                           friction_epsilon=args.friction_eps or None)
     except ValueError as exc:
         raise UserError(str(exc)) from None
-    from .plots import save_plots
+    from ..sim.plots import save_plots
     out.mkdir(parents=True, exist_ok=True)
     written = [result.to_csv(out / "trajectory.csv")]
     if not args.no_plots:
         written += save_plots(result, out)
     if args.animate:
-        from .animate import animate
+        from ..sim.animate import animate
         written.append(animate(numeric.kinematics, result.t, result.q, out / "animation.gif",
                                max_frames=args.frames))
     print(summary(result), file=sys.stdout)
@@ -367,10 +325,10 @@ def _read_csv(path: Path, names) -> tuple[np.ndarray, np.ndarray]:
 
 
 def cmd_animate(args) -> int:
-    from .animate import animate, still
-    robot = cli.load_robot(args.robot)
+    from ..sim.animate import animate, still
+    robot = load_robot(args.robot)
     n = robot.n
-    values = cli.parse_sets(robot, args.set)
+    values = parse_sets(robot, args.set)
     numeric = _models(robot, values)
     kin = numeric.kinematics
     out = Path(args.output)
@@ -381,8 +339,8 @@ def cmd_animate(args) -> int:
         raise UserError(f"-o {out}: is a directory; give a file name")
     if not out.parent.exists():
         raise UserError(f"-o {out}: folder {out.parent} does not exist")
-    q = cli.parse_vector("q", args.q, n, robot.joints)
-    to = cli.parse_vector("to", args.to, n, robot.joints)
+    q = parse_vector("q", args.q, n, robot.joints)
+    to = parse_vector("to", args.to, n, robot.joints)
     if suffix != ".gif":
         if q is None:
             raise UserError("a still image needs --q (one value per joint)")
@@ -403,11 +361,11 @@ def cmd_animate(args) -> int:
         raise UserError("a GIF needs --q (the start), and --to or --csv, or nothing more for "
                         "free motion from --q")
     elif to is not None:
-        from .trajectory import quintic
+        from ..sim.trajectory import quintic
         t = np.linspace(0.0, args.duration, args.frames)
         qs = quintic(q, to, args.duration).evaluate(t)[0]
     else:
-        from .integrate import simulate
+        from ..sim.integrate import simulate
         result = simulate(numeric, None, duration=args.duration,
                           rate=(args.frames - 1) / args.duration, q0=q)
         t, qs = result.t, result.q
@@ -416,49 +374,4 @@ def cmd_animate(args) -> int:
     return 0
 
 
-# -- wrench ------------------------------------------------------------------------
-def wrench_report(robot, q, force, order: str = "book", values=None) -> dict:
-    """τ = Jᵀ F at q for a tool wrench F, with the Jacobian and the tool pose (JSON-ready).
-
-    `robodyn eval --force` can call this: keys "force", "order", "tau",
-    "jacobian" (6 x n, rows in `order`), "tool" (4 x 4 pose of the tool frame).
-    """
-    from .kinematics import Kinematics
-    kin = Kinematics(robot, values)
-    J = kin.jacobian(q, order)
-    F = np.asarray(force, dtype=float)
-    return {"q": np.asarray(q, dtype=float).tolist(), "force": F.tolist(), "order": order,
-            "tau": (J.T @ F).tolist(), "jacobian": J.tolist(), "tool": kin.tool(q).tolist()}
-
-
-def cmd_wrench(args) -> int:
-    from ..numeric.base import NumericError
-    robot = cli.load_robot(args.robot)
-    values = cli.parse_sets(robot, args.set)
-    q = cli.parse_vector("q", args.q, robot.n, robot.joints)
-    force = parse_force(args.force, args.order)
-    try:
-        out = wrench_report(robot, q, force, args.order, values)
-    except NumericError as exc:
-        raise UserError(str(exc)) from None
-    if args.json:
-        print(json.dumps(out))
-        return 0
-    names = [j.name for j in robot.joints]
-    rows = (("tx", "ty", "tz", "fx", "fy", "fz") if args.order == "book"
-            else ("fx", "fy", "fz", "tx", "ty", "tz"))
-    lines = [f"{robot.name}: tau = J^T F  ({args.order} order: F = [{' '.join(rows)}])",
-             f"{'':8}" + "".join(f"{nm:>12}" for nm in names),
-             f"{'q':>8}" + "".join(f"{v:12.6g}" for v in out["q"]),
-             f"{'tau':>8}" + "".join(f"{v:12.6g}" for v in out["tau"]),
-             "J (base frame, rows " + " ".join(rows) + "):"]
-    for r, row in zip(rows, out["jacobian"]):
-        lines.append(f"{r:>8}" + "".join(f"{v:12.6g}" for v in row))
-    p = np.array(out["tool"])[:3, 3]
-    lines.append(f"tool point: {p[0]:.6g} {p[1]:.6g} {p[2]:.6g}")
-    print("\n".join(lines))
-    return 0
-
-
-__all__ = ["register", "cmd_simulate", "cmd_animate", "cmd_wrench", "wrench_report",
-           "parse_force", "build_controller", "summary"]
+__all__ = ["register", "cmd_simulate", "cmd_animate", "build_controller", "summary"]

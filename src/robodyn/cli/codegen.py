@@ -5,7 +5,7 @@ import re
 import sys
 from pathlib import Path
 
-from ..cli import UserError, load_robot, parse_sets
+from .common import UserError, load_robot, parse_sets
 
 LANG_CHOICES = ("c", "python", "octave", "julia")
 
@@ -43,8 +43,8 @@ def default_prefix(source: str) -> str:
 
 def cmd_codegen(args) -> int:
     from ..numeric import NumericError
-    from .codemodel import generate
-    from .printers import sources
+    from ..codegen.codemodel import generate
+    from ..codegen.printers import sources
 
     robot = load_robot(args.robot)
     values = parse_sets(robot, args.set)

@@ -1,0 +1,91 @@
+"""`robodyn derive`, `robodyn report` and `robodyn models`: the closed-form model and its report."""
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from .common import UserError, derive_model, load_robot, parse_sets
+
+
+def register(sub) -> None:
+    d = sub.add_parser("derive", help="derive the closed-form dynamic model")
+    d.add_argument("robot", help="robot file (YAML) or the name of a shipped model")
+    d.add_argument("--method", default="auto",
+                   choices=["auto", "lagrange", "newton-euler", "recursive"],
+                   help="auto (default): Lagrange-Euler up to 3 joints, Newton-Euler beyond, "
+                        "kept as subexpressions (recursive) when full expansion is too large")
+    d.add_argument("--json", action="store_true", help="print one JSON object (shared/spec/cli.md)")
+    d.add_argument("--numeric", action="store_true", help="substitute the file's values first")
+    d.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                   help="override a value (with --numeric)")
+    d.set_defaults(run=cmd_derive)
+
+    r = sub.add_parser("report", help="write the step-by-step derivation")
+    r.add_argument("robot")
+    r.add_argument("--lang", default="en", choices=["en", "tr"])
+    r.add_argument("--format", default="md", choices=["md", "tex", "html"])
+    r.add_argument("--method", default="auto",
+                   choices=["auto", "lagrange", "newton-euler", "recursive"])
+    r.add_argument("-o", "--output", help="output file (default: standard output)")
+    r.set_defaults(run=cmd_report)
+
+    m = sub.add_parser("models", help="list the shipped robot models")
+    m.set_defaults(run=cmd_models)
+
+
+
+def cmd_derive(args) -> int:
+    robot = load_robot(args.robot)
+    if args.set and not args.numeric:
+        raise UserError("--set needs --numeric (derive keeps symbols unless asked)")
+    if args.numeric:
+        overrides = parse_sets(robot, args.set)
+        missing = [p for p in robot.missing_values() if p not in overrides]
+        robot = robot.subs(overrides)
+        if missing:
+            print(f"robodyn: note: no value for {', '.join(missing)}; kept as symbols",
+                  file=sys.stderr)
+    model = derive_model(robot, args.method)
+    if args.json:
+        print(json.dumps(model.to_json(), indent=2, ensure_ascii=False))
+    else:
+        print(model)
+    return 0
+
+
+def cmd_report(args) -> int:
+    from ..report.render import render
+    robot = load_robot(args.robot)
+    method = args.method
+    if method == "auto":
+        # the book's steps up to 3 joints; beyond, a report of expanded 6-joint closed forms
+        # would run to megabytes (and minutes): the recursive form reads as the recursion
+        from ..derive import AUTO_LAGRANGE_MAX_JOINTS
+        method = "lagrange" if robot.n <= AUTO_LAGRANGE_MAX_JOINTS else "recursive"
+    model = derive_model(robot, method)
+    text = render(model, lang=args.lang, fmt=args.format)
+    if not args.output:
+        sys.stdout.write(text)
+        return 0
+    out = Path(args.output)
+    if out.is_dir():
+        raise UserError(f"-o {out}: is a directory; give a file name")
+    if out.exists() and not out.is_file():
+        raise UserError(f"-o {out}: exists and is not a regular file")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(out.name + ".part")
+    tmp.write_text(text, encoding="utf-8")
+    tmp.replace(out)                      # all or nothing
+    print(f"wrote {out}", file=sys.stderr)
+    return 0
+
+
+def cmd_models(args) -> int:
+    from ..robot.library import HERE, names
+    from ..robot.parse import load_file
+    for name in names():
+        robot = load_file(HERE / f"{name}.yaml")
+        kinds = "".join("R" if j.type == "revolute" else "P" for j in robot.joints)
+        print(f"{name:<18} {robot.n} joints {kinds:<8} {robot.name}")
+    return 0

@@ -1,0 +1,132 @@
+"""`robodyn eval`: the model on numbers, forward dynamics, the torques of a tool wrench."""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from .common import UserError, derive_model, load_robot, parse_force, parse_sets, parse_vector
+
+
+def register(sub) -> None:
+    e = sub.add_parser("eval", help="evaluate the model on numbers")
+    e.add_argument("robot")
+    e.add_argument("--q", nargs="+", required=True, metavar="Q", help="joint positions")
+    e.add_argument("--qd", nargs="+", metavar="QD", help="joint velocities (default 0)")
+    acc = e.add_mutually_exclusive_group()
+    acc.add_argument("--qdd", nargs="+", metavar="QDD", help="joint accelerations (default 0)")
+    acc.add_argument("--tau", nargs="+", metavar="TAU", help="joint torques: solve forward dynamics")
+    e.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
+    e.add_argument("--force", nargs="+", metavar="F",
+                   help="a tool wrench: also report tau_force = J^T(q) F "
+                        "(book order tx ty tz fx fy fz, see --force-order)")
+    e.add_argument("--force-order", default="book", choices=["book", "conventional"],
+                   help="book: F = [tx ty tz fx fy fz] (default); conventional: [fx fy fz tx ty tz]")
+    e.add_argument("--route", default="auto", choices=["auto", "symbolic", "rnea"],
+                   help="closed-form model compiled to NumPy, or numeric recursive "
+                        "Newton-Euler (auto: symbolic up to 3 joints)")
+    e.add_argument("--json", action="store_true")
+    e.set_defaults(run=cmd_eval)
+
+    w = sub.add_parser(
+        "wrench", help="joint torques tau = J^T F of a tool wrench",
+        description="tau = J(q)^T F with J the geometric Jacobian of the tool frame (base "
+                    "coordinates). F = [tx ty tz fx fy fz] (book order, moment first) or "
+                    "[fx fy fz tx ty tz] (--order conventional).")
+    w.add_argument("robot")
+    w.add_argument("--q", nargs="+", required=True, metavar="Q")
+    w.add_argument("--force", nargs="+", required=True, metavar="F",
+                   help="six wrench components")
+    w.add_argument("--order", default="book", choices=["book", "conventional"])
+    w.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
+    w.add_argument("--json", action="store_true")
+    w.set_defaults(run=cmd_wrench)
+
+
+
+
+def cmd_eval(args) -> int:
+    from ..numeric import NumericError
+    robot = load_robot(args.robot)
+    n = robot.n
+    values = parse_sets(robot, args.set)
+    q = parse_vector("q", args.q, n, robot.joints)
+    qd = parse_vector("qd", args.qd, n, robot.joints)
+    qdd = parse_vector("qdd", args.qdd, n, robot.joints)
+    tau = parse_vector("tau", args.tau, n, robot.joints)
+    qd = np.zeros(n) if qd is None else qd
+    route = args.route if args.route != "auto" else ("symbolic" if n <= 3 else "rnea")
+    try:
+        num = numeric_model(robot, route, values)
+        if tau is not None:
+            qdd = num.forward_dynamics(q, qd, tau)
+        result = num.evaluate(q, qd, qdd)
+    except NumericError as exc:
+        raise UserError(str(exc)) from None
+    out = {k: np.asarray(v).tolist() for k, v in result.items()}
+    if tau is not None:
+        out["tau"] = tau.tolist()
+    out["route"] = route
+    if args.force is not None:
+        from ..sim.cartesian import wrench_report
+        wrench = wrench_report(robot, q, parse_force(args.force, args.force_order),
+                               args.force_order, values)
+        out.update(force=wrench["force"], force_order=args.force_order,
+                   tau_force=wrench["tau"], jacobian=wrench["jacobian"])
+    if args.json:
+        print(json.dumps(out))
+    else:
+        print(eval_text(robot, out))
+    return 0
+
+
+def numeric_model(robot, route: str, values: dict):
+    from ..numeric.symbolic import parameter_table
+    parameter_table(robot, values)          # fail early, naming what is missing
+    if route == "symbolic":
+        return derive_model(robot.subs(values), "lagrange").numeric(values)
+    from ..numeric.rnea import RecursiveNumeric
+    return RecursiveNumeric(robot, values)
+
+
+def eval_text(robot, out: dict) -> str:
+    names = [j.name for j in robot.joints]
+    fmt = lambda v: "  ".join(f"{x: .6g}" for x in v)  # noqa: E731
+    lines = [f"{robot.name}  (route: {out['route']})",
+             f"{'':10}{'  '.join(f'{n:>12}' for n in names)}"]
+    for key in ("q", "qd", "qdd", "tau", "C", "G", "friction", "tau_force"):
+        if key in out:
+            lines.append(f"{key:>10}  " + "  ".join(f"{x:12.6g}" for x in out[key]))
+    lines.append("D =")
+    lines += ["    " + fmt(row) for row in out["D"]]
+    return "\n".join(lines)
+
+
+def cmd_wrench(args) -> int:
+    from ..numeric.base import NumericError
+    from ..sim.cartesian import wrench_report
+    robot = load_robot(args.robot)
+    values = parse_sets(robot, args.set)
+    q = parse_vector("q", args.q, robot.n, robot.joints)
+    force = parse_force(args.force, args.order)
+    try:
+        out = wrench_report(robot, q, force, args.order, values)
+    except NumericError as exc:
+        raise UserError(str(exc)) from None
+    if args.json:
+        print(json.dumps(out))
+        return 0
+    names = [j.name for j in robot.joints]
+    rows = (("tx", "ty", "tz", "fx", "fy", "fz") if args.order == "book"
+            else ("fx", "fy", "fz", "tx", "ty", "tz"))
+    lines = [f"{robot.name}: tau = J^T F  ({args.order} order: F = [{' '.join(rows)}])",
+             f"{'':8}" + "".join(f"{nm:>12}" for nm in names),
+             f"{'q':>8}" + "".join(f"{v:12.6g}" for v in out["q"]),
+             f"{'tau':>8}" + "".join(f"{v:12.6g}" for v in out["tau"]),
+             "J (base frame, rows " + " ".join(rows) + "):"]
+    for r, row in zip(rows, out["jacobian"]):
+        lines.append(f"{r:>8}" + "".join(f"{v:12.6g}" for v in row))
+    p = np.array(out["tool"])[:3, 3]
+    lines.append(f"tool point: {p[0]:.6g} {p[1]:.6g} {p[2]:.6g}")
+    print("\n".join(lines))
+    return 0
