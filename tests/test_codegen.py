@@ -36,7 +36,7 @@ from robodyn.codegen import compile_model, generate, sources
 from robodyn.codegen.algorithms import Options
 from robodyn.codegen.compile import CompiledDynamics, find_compiler
 from robodyn.codegen.codemodel import FUNCTIONS, trace_function
-from robodyn.codegen.trace import Graph, count_ops, evaluate
+from robodyn.algorithms.trace import Graph, count_ops, evaluate
 from robodyn.numeric import NumericError, RecursiveNumeric
 from robodyn.robot.library import names as library_names
 

@@ -12,7 +12,7 @@ import sympy as sp
 
 import robodyn
 from robodyn.derive.export import LARGE_MODEL_TERMS
-from robodyn.numeric.rnea import RecursiveNumeric
+from robodyn.numeric import RecursiveNumeric
 from robots_random import random_robot_dict
 
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import robodyn
-from robodyn.numeric.rnea import RecursiveNumeric
+from robodyn.numeric import RecursiveNumeric
 
 
 @pytest.mark.parametrize("name", ["puma560", "stanford", "ur5"])

@@ -28,8 +28,8 @@ import pytest
 
 import robodyn
 from robodyn.numeric import NumericDynamics, NumericError, RecursiveNumeric, rnea
-from robodyn.numeric.crba import coriolis_matrix, crba
-from robodyn.numeric.rnea import ChainModel, mass_matrix_rnea
+from robodyn.numeric import numeric_chain
+from robodyn.numeric.recursive import mass_matrix_rnea
 
 from robots_random import random_robot_dict, random_states
 
@@ -350,9 +350,6 @@ def test_batch_leading_axes_and_broadcasting():
     # one configuration, many velocities
     C = num.coriolis(q[0], qd)
     assert_close(C, np.array([num.coriolis(q[0], v) for v in qd]), rtol=1e-12)
-    # the free functions take the constant model too
-    assert_close(crba(num.chain, q), num.mass_matrix(q), rtol=1e-15)
-    assert_close(coriolis_matrix(num.chain, q, qd), num.coriolis_matrix(q, qd), rtol=1e-15)
 
 
 def test_bad_shapes_raise_numeric_error():
@@ -383,7 +380,7 @@ def test_values_override_and_symbolic_parameters():
     ref = PinocchioRef(robot.subs(heavier))
     q, qd, qdd = states(robot)
     assert_close(num.inverse_dynamics(q, qd, qdd), ref.tau(q, qd, qdd) + ref.friction(qd))
-    assert num.chain.mass.tolist() == list(heavier.values())
+    assert num.chain.mass == list(heavier.values())
 
 
 # -- the symbolic route against Pinocchio ----------------------------------------
@@ -459,16 +456,17 @@ def test_textbook_examples_all_routes_agree(name):
 
 
 def test_chain_model_frames_match_robodyn_link_transforms():
-    """ChainModel's joint frames J_i against the product of robodyn's unsplit i-1_iT."""
+    """The chain's joint frames J_i against the product of robodyn's unsplit i-1_iT."""
     from robodyn.robot.frames import link_transform
     for case in [(2, "modified", "RPR"), (3, "standard", "PRR"), (100, "standard", "RRRRRRR")]:
         robot = random_robot(*case)
-        chain = ChainModel(robot)
+        chain = numeric_chain(robot)
         q = random_states(61, robot.n)[0]
         frame = np.eye(4)                                        # base -> frame i-1
         joint_frame = np.eye(4)                                  # base -> J_i
         for i, joint in enumerate(robot.joints):
-            R, p = chain.local_transform(i, q[i])
+            J = chain.joints(q.tolist())[i]
+            R, p = np.array(J.R, dtype=float), np.array(J.p, dtype=float)
             step = np.eye(4)
             step[:3, :3], step[:3, 3] = R, p
             joint_frame = joint_frame @ step

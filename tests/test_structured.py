@@ -11,7 +11,7 @@ import pytest
 
 import robodyn
 from robodyn.derive.fourier import is_zero
-from robodyn.numeric.rnea import RecursiveNumeric
+from robodyn.numeric import RecursiveNumeric
 
 
 def evaluate_json(data, q, qd, qdd, values):

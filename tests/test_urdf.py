@@ -28,7 +28,7 @@ import pytest
 
 import robodyn
 from robodyn.cli import main
-from robodyn.numeric.rnea import RecursiveNumeric, rnea
+from robodyn.numeric import RecursiveNumeric, rnea
 from robodyn.robot.parse import RobotFileError, loads
 from robodyn.robot.urdf import load_urdf
 from robodyn.robot.write import robot_to_yaml

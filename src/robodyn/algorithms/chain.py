@@ -142,6 +142,7 @@ class CastChain:
             return [[k(x) for x in row] for row in m]
 
         self.exact = chain
+        self.name = chain.robot.name
         self.kind = kind
         self.options = options
         self.n = chain.n
@@ -160,17 +161,15 @@ class CastChain:
         self.constant = k
         self.half = k(sp.Rational(1, 2))
 
-    def with_inertias(self, mass, h, I, armature=None, viscous=None, coulomb=None) -> "CastChain":
-        """The same chain with other link inertias (the regressor's linear forms, a payload)."""
+    def replace(self, **fields) -> "CastChain":
+        """A copy with some constants (or the kind, the options) replaced: the regressor's
+        linear forms, the tracer's snapped numbers, a payload."""
         out = object.__new__(CastChain)
         out.__dict__.update(self.__dict__)
-        out.mass, out.h, out.I = mass, h, I
-        if armature is not None:
-            out.armature = armature
-        if viscous is not None:
-            out.viscous = viscous
-        if coulomb is not None:
-            out.coulomb = coulomb
+        for key, value in fields.items():
+            if key not in self.__dict__:
+                raise AttributeError(f"CastChain has no field {key!r}")
+            setattr(out, key, value)
         return out
 
     def sincos(self, i: int, qi):

@@ -107,7 +107,7 @@ def _linear_chain(chain):
     for key in ("armature", "viscous", "coulomb"):
         extra[key] = [LinearForm.parameter(index[(i, key)]) if (i, key) in index else 0
                       for i in range(chain.n)]
-    return chain.with_inertias(mass, h, I, **extra), len(layout)
+    return chain.replace(mass=mass, h=h, I=I, **extra), len(layout)
 
 
 def regressor(chain, q, qd, qdd):

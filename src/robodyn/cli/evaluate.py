@@ -85,7 +85,7 @@ def numeric_model(robot, route: str, values: dict):
     parameter_table(robot, values)          # fail early, naming what is missing
     if route == "symbolic":
         return derive_model(robot.subs(values), "lagrange").numeric(values)
-    from ..numeric.rnea import RecursiveNumeric
+    from ..numeric.recursive import RecursiveNumeric
     return RecursiveNumeric(robot, values)
 
 

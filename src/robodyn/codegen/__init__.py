@@ -10,7 +10,7 @@ bodies, the Coriolis matrix as ½ ∂C/∂q̇, LDLᵀ) with the robot's numbers 
 in (`trace`, `algorithms`); `printers` writes the languages; `compile` builds and
 loads the C. The NumPy printer of symbolic models is `numpy_source`.
 """
-# imported lazily: robodyn.numeric imports codegen.numpy_source, and codegen imports numeric
+# imported lazily: importing robodyn.codegen alone should not build anything
 _LAZY = {"compile_model": "compile", "CompiledDynamics": "compile", "cache_root": "compile",
          "generate": "codemodel", "CodeModel": "codemodel", "FUNCTIONS": "codemodel",
          "sources": "printers", "LANGUAGES": "printers"}

@@ -9,9 +9,10 @@ from __future__ import annotations
 import itertools
 from dataclasses import dataclass, field
 
-from ..numeric.rnea import ChainModel
-from .algorithms import Options, SingularMassMatrix, TracedChain
-from .trace import Graph, Node, count_ops
+from ..algorithms.chain import CastChain
+from ..algorithms.trace import Graph, Node, count_ops
+from ..numeric.kinds import numeric_chain
+from .algorithms import Options, SingularMassMatrix, trace
 
 # name: (arguments, output name, output shape kind, one-line doc)
 FUNCTIONS = {
@@ -82,29 +83,11 @@ def _variants(name: str, search: bool):
     return out
 
 
-def trace_function(chain: ChainModel, name: str, options: Options) -> Function:
+def trace_function(chain: CastChain, name: str, options: Options) -> Function:
     args, output, kind, doc = FUNCTIONS[name]
     g = Graph(factor=options.factor, assoc=options.assoc)
-    tc = TracedChain(chain, g, options)
-    n = tc.n
-    qd = tc.inputs("qd") if "qd" in args else None
-    if name == "inverse_dynamics":
-        values = tc.inverse_dynamics(qd, tc.inputs("qdd"))
-    elif name == "mass_matrix":
-        values = [x for row in tc.mass_matrix() for x in row]
-    elif name == "coriolis_matrix":
-        values = [x for row in tc.coriolis_matrix(qd) for x in row]
-    elif name == "coriolis":
-        values = tc.coriolis(qd)
-    elif name == "gravity":
-        values = tc.gravity_torque()
-    elif name == "friction":
-        values = tc.friction(qd)
-    elif name == "forward_dynamics":
-        values = tc.forward_dynamics(qd, tc.inputs("tau"))
-    else:
-        raise KeyError(name)
-    assert len(values) == (n if kind == "vector" else n * n)
+    values = trace(chain, g, name, options)
+    assert len(values) == (chain.n if kind == "vector" else chain.n * chain.n)
     nodes = g.schedule(values)
     return Function(name, args, output, kind, doc, g, values, nodes, count_ops(nodes), options)
 
@@ -117,7 +100,7 @@ def _cost(f: Function):
 def generate(source, values=None, functions=None, search: bool = True) -> CodeModel:
     """Trace the model's functions; with `search`, keep the cheapest of several formulations.
 
-    `source` is a ChainModel, a Robot (numeric, or with `values` for its
+    `source` is a numeric chain, a Robot (numeric, or with `values` for its
     parameters) or a DynamicModel: then its closed form is traced too and each
     function comes from whichever of the closed form and the recursions needs
     less arithmetic (`Function.route`). `values` override the file's values.
@@ -178,16 +161,17 @@ def _trace_closed_form(model, values, name: str) -> Function | None:
                     route="symbolic")
 
 
-def as_chain(source, values=None) -> ChainModel:
-    if isinstance(source, ChainModel):
+def as_chain(source, values=None) -> CastChain:
+    """The numeric chain of a Robot, a DynamicModel, a numeric evaluator or a chain itself."""
+    if isinstance(source, CastChain):
         if values:
-            raise ValueError("values cannot change a ChainModel: pass the robot")
+            raise ValueError("values cannot change a chain: pass the robot")
         return source
     robot = getattr(source, "robot", source)          # DynamicModel -> Robot
     chain = getattr(source, "chain", None)
-    if isinstance(chain, ChainModel) and values is None:
+    if isinstance(chain, CastChain) and values is None:
         return chain
-    return ChainModel(robot, values)
+    return numeric_chain(robot, values)
 
 
 __all__ = ["FUNCTIONS", "Function", "CodeModel", "generate", "trace_function", "as_chain"]

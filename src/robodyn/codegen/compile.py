@@ -40,13 +40,17 @@ from pathlib import Path
 import numpy as np
 
 from ..numeric.base import NumericDynamics, NumericError
+from ..registry import provides
 from .codemodel import FUNCTIONS, _is_model, as_chain, generate
 from .printers import c_source
 
 PREFIX = "robodyn_"
 DEFAULT_FLAGS = ("-O3", "-march=native", "-fno-math-errno", "-fPIC", "-shared")
 _HERE = Path(__file__).resolve().parent
-_GENERATOR_FILES = ("trace.py", "algorithms.py", "codemodel.py", "printers.py", "compile.py")
+_ALGORITHMS = _HERE.parent / "algorithms"
+# every source file whose change can change the generated code (the cache key hashes them)
+_GENERATOR_FILES = tuple(sorted(_ALGORITHMS.glob("*.py"))) + tuple(
+    _HERE / name for name in ("algorithms.py", "codemodel.py", "printers.py", "compile.py"))
 
 
 class CompileError(RuntimeError):
@@ -105,14 +109,14 @@ def _python_include() -> Path | None:
 
 def _generator_hash() -> str:
     h = hashlib.sha256()
-    for name in _GENERATOR_FILES:
-        h.update((_HERE / name).read_bytes())
+    for path in _GENERATOR_FILES:
+        h.update(path.read_bytes())
     return h.hexdigest()
 
 
 def _chain_bytes(chain) -> bytes:
-    parts = [chain.revolute.astype(np.float64), chain.X_R, chain.X_p, chain.mass, chain.h,
-             chain.inertia_o, chain.armature, chain.viscous, chain.coulomb, chain.gravity]
+    parts = [chain.revolute, chain.XR, chain.Xp, chain.mass, chain.h, chain.I, chain.armature,
+             chain.viscous, chain.coulomb, chain.gravity]
     return b"".join(np.ascontiguousarray(p, dtype=np.float64).tobytes() for p in parts)
 
 
@@ -298,13 +302,15 @@ def _supports(cc: str, flag: str) -> bool:
     return _COMPILER_IDS[key] == "yes"
 
 
+@provides("robot.compile")
+@provides("model.compile")
 def compile_model(source, values=None, *, threads: int | None = None, cache_dir=None,
                   compiler: str | None = None, flags=None, openmp: bool = True,
                   python_entry: bool = True, search: bool = True, route: str = "auto"):
-    """A `CompiledDynamics` of a numeric robot, a DynamicModel or a ChainModel.
+    """A `CompiledDynamics` of a numeric robot, a DynamicModel or a numeric chain.
 
     source       Robot (numeric, or with `values` for its parameters), DynamicModel,
-                 ChainModel, or a robot file / shipped model name
+                 numeric chain, or a robot file / shipped model name
     values       parameter values overriding the robot file's
     route        for a Robot: "recursive" traces Newton-Euler / CRBA / LDLᵀ only;
                  "symbolic" also derives the closed form (Newton-Euler, numbers
@@ -377,7 +383,7 @@ def compile_model(source, values=None, *, threads: int | None = None, cache_dir=
 
 
 def _fallback(robot, values, chain, why: str):
-    from ..numeric.rnea import RecursiveNumeric
+    from ..numeric.recursive import RecursiveNumeric
     warnings.warn(f"robodyn: {why}; using the NumPy evaluator (RecursiveNumeric) instead",
                   RuntimeWarning, stacklevel=3)
     if hasattr(robot, "joints"):

@@ -16,7 +16,7 @@ import re
 from dataclasses import dataclass
 
 from .codemodel import ARG_DOC, CodeModel, Function
-from .trace import ADD, COS, DIV, INPUT, MUL, NEG, SIGN, SIN, SUB, Node
+from ..algorithms.trace import ADD, COS, DIV, INPUT, MUL, NEG, SIGN, SIN, SUB, Node
 
 GENERATOR = "robodyn.codegen"
 LANGUAGES = ("c", "python", "octave", "julia")

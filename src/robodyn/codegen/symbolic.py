@@ -11,7 +11,7 @@ import sympy as sp
 from ..numeric.base import NumericError
 from ..numeric.symbolic import parameter_table
 from .algorithms import SingularMassMatrix, ldlt_solve
-from .trace import Graph, Value
+from ..algorithms.trace import Graph, Value
 
 
 class Unsupported(ValueError):

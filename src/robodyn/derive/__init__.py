@@ -1,6 +1,7 @@
 """Closed-form derivations of τ = D(q) q̈ + C(q, q̇) + G(q) + b(q̇); each method one module."""
 from __future__ import annotations
 
+from ..registry import provides
 from ..robot.model import Robot
 from .model import DynamicModel
 
@@ -16,6 +17,7 @@ AUTO_RECURSIVE_MIN_JOINTS = 7
 AUTO_TERM_BUDGET = 1_500_000
 
 
+@provides("robot.derive")
 def derive(robot: Robot, method: str = "auto", progress=None) -> DynamicModel:
     """Derive the closed-form model.
 

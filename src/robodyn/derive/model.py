@@ -5,6 +5,7 @@ from typing import Any, Mapping
 
 import sympy as sp
 
+from ..registry import call
 from ..robot.model import Robot
 
 
@@ -125,16 +126,14 @@ class DynamicModel:
 
         `values` overrides the robot file's `values`; every parameter needs a number.
         """
-        from ..numeric.symbolic import SymbolicNumeric
-        return SymbolicNumeric(self, values)
+        return call("model.numeric", self, values)
 
     def compile(self, values: Mapping[str | sp.Symbol, float] | None = None, **options):
         """Generated C, compiled and loaded: the NumericDynamics interface, batched in C.
 
         Falls back to the NumPy recursive kernels (with a warning) without a C compiler.
         """
-        from ..codegen import compile_model
-        return compile_model(self, values, **options)
+        return call("model.compile", self, values, **options)
 
     def to_json(self) -> dict:
         from .export import model_to_json

@@ -1,5 +1,7 @@
-"""Numeric evaluation: compiled symbolic models and recursive algorithms, batched over states."""
+"""Numeric evaluation: the recursive algorithms on NumPy, closed forms compiled to NumPy, batched."""
 from .base import NumericDynamics, NumericError
-from .rnea import ChainModel, RecursiveNumeric, rnea
+from .kinds import numeric_chain, parameter_table
+from .recursive import RecursiveNumeric, rnea
 
-__all__ = ["NumericDynamics", "NumericError", "RecursiveNumeric", "ChainModel", "rnea"]
+__all__ = ["NumericDynamics", "NumericError", "RecursiveNumeric", "rnea", "numeric_chain",
+           "parameter_table"]

@@ -11,8 +11,10 @@ from __future__ import annotations
 import numpy as np
 
 from .. import algorithms as alg
+from ..algorithms.chain import CastChain
 from ..algorithms.regressor import regressor as _regressor
 from ..algorithms.regressor import standard_parameters
+from ..registry import provides
 from .base import NumericDynamics, NumericError
 from .kinds import numeric_chain
 
@@ -68,6 +70,10 @@ class RecursiveNumeric(NumericDynamics):
         """N(q, q̇) of the Christoffel symbols: C = N q̇ and Ḋ − 2N skew-symmetric."""
         return self._run(alg.coriolis_matrix, q, qd, matrix=True)
 
+    def mass_matrix_rnea(self, q):
+        """D from n RNEA passes with unit accelerations (a check on CRBA)."""
+        return mass_matrix_rnea(self, q)
+
     def mass_matrix_dot(self, q, qd):
         """Ḋ(q, q̇) = Σ_k ∂D/∂q_k q̇_k, exactly."""
         return self._run(alg.mass_matrix_dot, q, qd, matrix=True)
@@ -108,11 +114,42 @@ class RecursiveNumeric(NumericDynamics):
         return f"<RecursiveNumeric of {self.robot.name!r}: {self.n} joints>"
 
 
-def rnea(robot_or_numeric, q, qd, qdd, gravity=True):
+@provides("robot.numeric")
+def robot_numeric(robot, values=None) -> RecursiveNumeric:
+    return RecursiveNumeric(robot, values)
+
+
+@provides("robot.standard_parameters")
+def robot_standard_parameters(robot, values=None, numeric: bool = True):
+    return standard_parameters(robot, values, numeric=numeric)
+
+
+def _numeric(source) -> RecursiveNumeric:
+    """A RecursiveNumeric of a numeric Robot, a RecursiveNumeric, or a float chain."""
+    if isinstance(source, RecursiveNumeric):
+        return source
+    if isinstance(source, CastChain):
+        num = RecursiveNumeric.__new__(RecursiveNumeric)
+        num.robot, num.values, num.chain, num.n = source.exact.robot, None, source, source.n
+        return num
+    return RecursiveNumeric(source)
+
+
+def rnea(source, q, qd, qdd, gravity=True):
     """τ = D q̈ + C + G (armature included, friction not), batched; gravity True/False/3-vector."""
-    num = (robot_or_numeric if isinstance(robot_or_numeric, RecursiveNumeric)
-           else RecursiveNumeric(robot_or_numeric))
-    return num._run(lambda ch, a, b, c: alg.rnea(ch, a, b, c, gravity=gravity), q, qd, qdd)
+    return _numeric(source)._run(lambda ch, a, b, c: alg.rnea(ch, a, b, c, gravity=gravity),
+                                 q, qd, qdd)
 
 
-__all__ = ["RecursiveNumeric", "rnea", "as_scalars", "stack", "stack_matrix", "NumericError"]
+def mass_matrix_rnea(source, q):
+    """D(q) column by column: RNEA with q̇ = 0, q̈ = e_k and no gravity (a check on CRBA)."""
+    num = _numeric(source)
+    (q,) = num._states(q)
+    n = num.n
+    cols = [rnea(num, q, np.zeros_like(q), np.broadcast_to(np.eye(n)[k], q.shape), gravity=False)
+            for k in range(n)]
+    D = np.stack(cols, axis=-1)
+    return (D + np.swapaxes(D, -1, -2)) / 2
+
+
+__all__ = ["RecursiveNumeric", "rnea", "mass_matrix_rnea", "as_scalars", "stack", "stack_matrix", "NumericError"]

@@ -6,26 +6,21 @@ import keyword
 import numpy as np
 import sympy as sp
 
-from ..codegen.numpy_source import compile_numpy
+from ..registry import provides
+from .kinds import parameter_table  # noqa: F401  (re-exported: callers import it from here)
+from .numpy_source import compile_numpy
 from .base import NumericDynamics, NumericError
-
-
-def parameter_table(robot, values=None) -> dict:
-    """{symbol: number} from the file's values and overrides; error naming what is missing."""
-    table = dict(robot.values)
-    for k, v in (values or {}).items():
-        table[robot.symbol(k) if isinstance(k, str) else k] = float(v)
-    missing = [p.name for p in robot.parameters if p not in table]
-    if missing:
-        raise NumericError(f"{robot.source}: no value for {', '.join(repr(m) for m in missing)} "
-                           "(give it under 'values' in the file or with --set NAME=VALUE)")
-    return {k: sp.Float(v) for k, v in table.items()}
 
 
 # what the exact text of a model may call (sp.sstr of numbers such as sqrt(3)/2, pi)
 TEXT_FUNCTIONS = {"cos": np.cos, "sin": np.sin, "tan": np.tan, "sign": np.sign, "sqrt": np.sqrt,
                   "exp": np.exp, "log": np.log, "asin": np.arcsin, "acos": np.arccos,
                   "atan": np.arctan, "atan2": np.arctan2, "Abs": np.abs, "pi": np.pi, "E": np.e}
+
+
+@provides("model.numeric")
+def model_numeric(model, values=None):
+    return SymbolicNumeric(model, values)
 
 
 class SymbolicNumeric(NumericDynamics):

@@ -10,6 +10,8 @@ from typing import Mapping
 
 import sympy as sp
 
+from ..registry import call
+
 REVOLUTE = "revolute"
 PRISMATIC = "prismatic"
 JOINT_TYPES = (REVOLUTE, PRISMATIC)
@@ -164,22 +166,33 @@ class Robot:
         known = set(self.values)
         return [p.name for p in self.parameters if p not in known]
 
-    # -- algorithms (thin doors into the modules that do the work) ---------
+    # -- algorithms: doors into the layers above (robodyn.registry) --------------
     def derive(self, method: str = "auto", **kwargs):
         """The closed-form model; 'auto' is the book's Lagrange-Euler up to 3 joints,
         the recursive Newton-Euler beyond (see robodyn.derive)."""
-        from ..derive import derive
-        return derive(self, method=method, **kwargs)
+        return call("robot.derive", self, method=method, **kwargs)
+
+    def numeric(self, values: Mapping[sp.Symbol | str, float] | None = None):
+        """The recursive algorithms (RNEA, CRBA, LDLᵀ, regressor) on NumPy, batched."""
+        return call("robot.numeric", self, values)
 
     def compile(self, values: Mapping[sp.Symbol | str, float] | None = None, **options):
         """Compiled C dynamics of this robot (no symbolic model needed); see robodyn.codegen."""
-        from ..codegen import compile_model
-        return compile_model(self, values, **options)
+        return call("robot.compile", self, values, **options)
 
-    def numeric(self, values: Mapping[sp.Symbol | str, float] | None = None):
-        """The NumPy recursive kernels (RNEA, CRBA, ABA) on this robot, batched."""
-        from ..numeric.rnea import RecursiveNumeric
-        return RecursiveNumeric(self, values)
+    def casadi(self, values: Mapping[sp.Symbol | str, float] | None = None):
+        """casadi.Function's of the dynamics; symbols without a value become extra inputs."""
+        return call("robot.casadi", self, values)
+
+    def jax(self, values: Mapping[sp.Symbol | str, float] | None = None):
+        """Pure JAX functions of the dynamics (jit, vmap, grad accept them)."""
+        return call("robot.jax", self, values)
+
+    def standard_parameters(self, values: Mapping[sp.Symbol | str, float] | None = None,
+                            numeric: bool = True):
+        """(names, π): the ten standard inertial parameters per link (m, m·c, inertia about
+        the link frame's origin) plus armature and friction where present; τ = Y π."""
+        return call("robot.standard_parameters", self, values, numeric=numeric)
 
     def __str__(self) -> str:
         kinds = "".join("R" if j.type == REVOLUTE else "P" for j in self.joints)

@@ -32,27 +32,28 @@ class Node:
     def __init__(self, g: "Graph", i: int, op: str, a, b):
         self.g, self.i, self.op, self.a, self.b = g, i, op, a, b
 
+    # an operand the tracer does not know (a Dual, a LinearForm) handles the operation itself
     def __add__(self, o):
-        return self.g.add(self, o)
+        return self.g.add(self, o) if isinstance(o, _OPERANDS) else NotImplemented
 
     __radd__ = __add__
 
     def __sub__(self, o):
-        return self.g.sub(self, o)
+        return self.g.sub(self, o) if isinstance(o, _OPERANDS) else NotImplemented
 
     def __rsub__(self, o):
-        return self.g.sub(o, self)
+        return self.g.sub(o, self) if isinstance(o, _OPERANDS) else NotImplemented
 
     def __mul__(self, o):
-        return self.g.mul(self, o)
+        return self.g.mul(self, o) if isinstance(o, _OPERANDS) else NotImplemented
 
     __rmul__ = __mul__
 
     def __truediv__(self, o):
-        return self.g.div(self, o)
+        return self.g.div(self, o) if isinstance(o, _OPERANDS) else NotImplemented
 
     def __rtruediv__(self, o):
-        return self.g.div(o, self)
+        return self.g.div(o, self) if isinstance(o, _OPERANDS) else NotImplemented
 
     def __neg__(self):
         return self.g.neg(self)
@@ -67,6 +68,7 @@ class Node:
 
 
 Value = Union[float, Node]
+_OPERANDS = (Node, int, float)
 
 
 def is_const(x) -> bool:
