@@ -22,9 +22,9 @@ class SingularMassMatrix(ValueError):
                          "joints do not; give the links inertia or the joint an armature)")
 
 
-def ldlt_solve(D, b, pivots: list | None = None):
-    """x with D x = b; D = L diag(d) Lᵀ unrolled. `pivots`, if given, receives d_1..d_n."""
-    n = len(b)
+def ldlt_factor(D, pivots: list | None = None):
+    """D = L diag(d) Lᵀ unrolled: (L unit lower, 1/d). `pivots`, if given, receives d_1..d_n."""
+    n = len(D)
     L = [[0] * n for _ in range(n)]
     E = [[0] * n for _ in range(n)]         # E_jk = L_jk d_k
     inv = [0] * n
@@ -43,6 +43,13 @@ def ldlt_solve(D, b, pivots: list | None = None):
         if pivots is not None:
             pivots.append(d)
         inv[j] = 1 / d
+    return L, inv
+
+
+def ldlt_apply(factor, b):
+    """x with L diag(d) Lᵀ x = b, for the factor of `ldlt_factor`."""
+    L, inv = factor
+    n = len(b)
     y = [0] * n
     for j in range(n):
         s = b[j]
@@ -56,6 +63,11 @@ def ldlt_solve(D, b, pivots: list | None = None):
             s = sub(s, mul(L[k][j], x[k]))
         x[j] = s
     return x
+
+
+def ldlt_solve(D, b, pivots: list | None = None):
+    """x with D x = b (one factorisation, two triangular solves)."""
+    return ldlt_apply(ldlt_factor(D, pivots), b)
 
 
 def forward_dynamics(chain, q, qd, tau, pivots: list | None = None):

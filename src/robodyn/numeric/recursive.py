@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import algorithms as alg
+from ..algorithms import derivatives
 from ..algorithms.chain import CastChain
 from ..algorithms.regressor import regressor as _regressor
 from ..algorithms.regressor import standard_parameters
@@ -98,6 +99,23 @@ class RecursiveNumeric(NumericDynamics):
             from .base import check_forward
             check_forward(np.full(d.shape, np.nan), None)
         return stack(qdd, batch)
+
+    def inverse_dynamics_derivatives(self, q, qd, qdd):
+        """(∂τ/∂q, ∂τ/∂q̇), each (..., n, n) with [..., i, k] = ∂τ_i/∂x_k (friction included)."""
+        q, qd, qdd = self._states(q, qd, qdd)
+        batch = q.shape[:-1]
+        dq, dqd = derivatives.inverse_dynamics_derivatives(
+            self.chain, as_scalars(q), as_scalars(qd), as_scalars(qdd))
+        return stack_matrix(dq, batch), stack_matrix(dqd, batch)
+
+    def forward_dynamics_derivatives(self, q, qd, tau):
+        """(∂q̈/∂q, ∂q̈/∂q̇, D⁻¹), each (..., n, n)."""
+        self.forward_dynamics(q, qd, tau)            # a singular D is an error, not NaN
+        q, qd, tau = self._states(q, qd, tau)
+        batch = q.shape[:-1]
+        out = derivatives.forward_dynamics_derivatives(
+            self.chain, as_scalars(q), as_scalars(qd), as_scalars(tau))
+        return tuple(stack_matrix(m, batch) for m in out)
 
     def regressor(self, q, qd=None, qdd=None):
         """Y(q, q̇, q̈) with τ = Y π, π = standard_parameters(); shape (..., n, p)."""
