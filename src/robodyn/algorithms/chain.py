@@ -107,13 +107,14 @@ class Chain:
             c = A[:3, :3] * sp.Matrix(joint.link.com) + A[:3, 3]
             I = A[:3, :3] * sp.Matrix(joint.link.inertia) * A[:3, :3].T
             m = sp.sympify(joint.link.mass)
-            cl = [sp.expand(x) for x in c]
+            # (not expanded: each scalar kind does its own arithmetic on them, exactly)
+            cl = list(c)
             com.append(cl)
-            Ic.append([[sp.expand(I[r, k]) for k in range(3)] for r in range(3)])
+            Ic.append([[I[r, k] for k in range(3)] for r in range(3)])
             mass.append(m)
-            h.append([sp.expand(m * x) for x in cl])
+            h.append([m * x for x in cl])
             s2 = _skew2(cl)
-            Io.append([[sp.expand(I[r, k] - m * s2[r][k]) for k in range(3)] for r in range(3)])
+            Io.append([[I[r, k] - m * s2[r][k] for k in range(3)] for r in range(3)])
         return cls(robot=robot, n=n, revolute=tuple(j.type == REVOLUTE for j in robot.joints),
                    X_R=X_R, X_p=X_p, mass=mass, com=com, inertia_c=Ic, h=h, inertia_o=Io,
                    armature=[sp.sympify(j.armature) for j in robot.joints],

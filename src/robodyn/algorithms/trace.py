@@ -18,6 +18,7 @@ the Coriolis matrix comes from it (see `algorithms.coriolis_matrix`).
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 from typing import Iterable, Sequence, Union
 
 # op codes
@@ -68,7 +69,7 @@ class Node:
 
 
 Value = Union[float, Node]
-_OPERANDS = (Node, int, float)
+_OPERANDS = (Node, int, float, Fraction)
 
 
 def is_const(x) -> bool:
@@ -91,7 +92,10 @@ class Graph:
     generator tries these and keeps the cheapest trace.
     """
 
-    def __init__(self, factor: bool = True, assoc: bool = True):
+    def __init__(self, factor: bool = True, assoc: bool = True, exact: bool = False):
+        # exact: constants stay integers and Fractions (the symbolic recursive form, where
+        # 1/2 must print as 1/2); otherwise they are floats (generated code)
+        self.exact = exact
         self.nodes: list[Node] = []
         self.table: dict = {}
         self.inputs: dict[str, Node] = {}
@@ -114,8 +118,10 @@ class Graph:
             node = self.inputs[name] = self._node(INPUT, name)
         return node
 
-    @staticmethod
-    def const(x: float) -> float:
+    def const(self, x):
+        if self.exact and isinstance(x, (int, Fraction)):
+            x = Fraction(x)
+            return x.numerator if x.denominator == 1 else x
         x = float(x)
         return 0.0 if x == 0.0 else x           # no negative zero
 
@@ -222,7 +228,8 @@ class Graph:
         if is_const(b):
             if b == 0.0:
                 raise ZeroDivisionError("division by an exact zero in a traced expression")
-            return self.mul(1.0 / b, a) if b not in (1.0, -1.0) else self.mul(b, a)
+            inv = Fraction(1) / b if self.exact and isinstance(b, (int, Fraction)) else 1.0 / b
+            return self.mul(inv, a) if b not in (1.0, -1.0) else self.mul(b, a)
         if is_const(a) and a == 0.0:
             return 0.0
         if isinstance(a, Node) and a.op == NEG:

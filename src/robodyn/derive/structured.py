@@ -1,210 +1,203 @@
-"""Recursive Newton-Euler kept as named subexpressions, for models too large to expand.
+"""The recursive form: Newton-Euler kept as named subexpressions, for models too large to expand.
 
 A 7-joint arm with full inertia tensors expands to hundreds of thousands of
-terms per torque; its recursion has a few thousand small steps. Here every
-step of the recursion becomes a subexpression `x_k = (small expression of
-earlier names)`, so D, C, N, G are short expressions of shared names — the
-form the JSON contract calls "subexpressions" and that code generation wants.
+terms per torque; its recursion has a few thousand small steps. So the
+algorithms of `robodyn.algorithms` are run once on the tracer
+(`algorithms.trace.Graph`, exact constants), with the joint variables, their
+velocities and the robot's symbols as inputs:
 
-    G      = τ(q, q̇ = 0, q̈ = 0)            with gravity
-    C      = τ(q, q̇, q̈ = 0)                without gravity
-    D e_j  = τ(q, q̇ = 0, q̈ = e_j)          without gravity (+ armature on the diagonal)
-    N_ij   = ½ Σ_k (∂D_ij/∂q_k + ∂D_ik/∂q_j − ∂D_jk/∂q_i) q̇_k
-             the derivatives by forward-mode differentiation along the subexpressions
+    G     = RNEA(q, q̇ = 0, q̈ = 0)       with gravity
+    C     = RNEA(q, q̇, q̈ = 0)           without gravity
+    D     = CRBA(q)                       (armature on the diagonal)
+    N     = ½ ∂C/∂q̇                       (dual numbers through the same RNEA)
 
-The Newton-Euler equations are those of newton_euler.py (joint frames J_i,
-{i-1} -> {i} = before_i · motion_i(q_i) · after_i, Craig ch. 6).
+The trace shares equal work as it is built; a value used more than once
+becomes a named subexpression (numbered in evaluation order, without gaps),
+one used once is written into its user. That is the JSON contract's
+"subexpressions" form and what code generation wants.
 """
 from __future__ import annotations
 
+from fractions import Fraction
+
 import sympy as sp
 
-from ..robot.frames import split_transform
-from ..robot.model import REVOLUTE, Robot
+from .. import algorithms as alg
+from ..algorithms.chain import Chain, ScalarKind
+from ..algorithms.trace import (ADD, COS, DIV, INPUT, MUL, NEG, SIGN, SIN, SUB, Graph, Node)
+from ..robot.model import Robot
 from .model import DynamicModel, friction_vector
 from .steps import Derivation
 
+_FUNCTIONS = {sp.sin: "sin", sp.cos: "cos"}
 
-class Tape:
-    """Subexpressions in evaluation order, shared where equal (hash-consing)."""
 
-    def __init__(self, prefix: str = "x"):
-        self.prefix = prefix
-        self.items: list[tuple[sp.Symbol, sp.Expr]] = []
-        self.index: dict[sp.Expr, sp.Symbol] = {}
-        self.defs: dict[sp.Symbol, sp.Expr] = {}
+class _Lift:
+    """A robot constant (exact SymPy) as a traced value: its symbols are inputs, numbers exact;
+    any other constant (sqrt(3), cos(pi/7)) is an opaque input with its SymPy definition."""
 
-    def __call__(self, e) -> sp.Expr:
+    def __init__(self, graph: Graph):
+        self.g = graph
+        self.opaque: dict[str, sp.Expr] = {}
+        self.memo: dict = {}
+
+    def __call__(self, e):
         e = sp.sympify(e)
-        if e.is_Atom or (e.is_Mul and len(e.args) == 2 and e.args[0].is_Number
-                         and e.args[1].is_Atom):
-            return e
-        if e in self.index:
-            return self.index[e]
-        neg = -e
-        if neg in self.index:
-            return -self.index[neg]
-        s = sp.Symbol(f"{self.prefix}{len(self.items)}")
-        self.items.append((s, e))
-        self.index[e] = s
-        self.defs[s] = e
-        return s
+        hit = self.memo.get(e)
+        if hit is None:
+            hit = self.memo[e] = self._lift(e)
+        return hit
+
+    def _lift(self, e):
+        g = self.g
+        if e.is_Integer:
+            return int(e)
+        if e.is_Rational:
+            return Fraction(int(e.p), int(e.q))
+        if e.is_Float:
+            return float(e)
+        if e.is_Symbol:
+            return g.input(e.name)
+        if e.is_Add:
+            out = 0
+            for a in e.args:
+                out = g.add(out, self(a))
+            return out
+        if e.is_Mul:
+            out = 1
+            for a in e.args:
+                out = g.mul(out, self(a))
+            return out
+        if e.is_Pow and e.exp.is_Integer and e.exp != 0 and not e.base.is_number:
+            k = abs(int(e.exp))
+            out = 1
+            for _ in range(k):
+                out = g.mul(out, self(e.base))
+            return g.div(1, out) if e.exp < 0 else out
+        if isinstance(e, (sp.sin, sp.cos)) and not e.args[0].is_number:
+            arg = self(e.args[0])
+            return g.sin(arg) if isinstance(e, sp.sin) else g.cos(arg)
+        # an exact irrational number or another function: kept whole, by name
+        name = f"_k{len(self.opaque)}"
+        self.opaque[name] = e
+        return g.input(name)
 
 
-def _rows(m: sp.Matrix):
-    return [[m[i, j] for j in range(m.shape[1])] for i in range(m.shape[0])]
+def free_prefix(robot: Robot, base: str = "x") -> str:
+    """A subexpression prefix that no name of the robot starts with followed by digits."""
+    names = {p.name for p in robot.parameters} | {s.name for s in robot.q + robot.qd + robot.qdd}
+    prefix = base
+    while any(n.startswith(prefix) and n[len(prefix):].isdigit() for n in names):
+        prefix += "_"
+    return prefix
 
 
 def newton_euler_structured(robot: Robot, progress=None) -> DynamicModel:
     n, q, qd = robot.n, robot.q, robot.qd
-    tape = Tape()
     tick = progress or (lambda *_: None)
     rec = Derivation(robot, "newton-euler")
-    zero3 = [sp.S.Zero] * 3
-
-    def matvec(R, v):
-        return [tape(sum((R[r][c] * v[c] for c in range(3)), sp.S.Zero)) for r in range(3)]
-
-    def matTvec(R, v):
-        return [tape(sum((R[c][r] * v[c] for c in range(3)), sp.S.Zero)) for r in range(3)]
-
-    def cross(a, b):
-        return [tape(a[1] * b[2] - a[2] * b[1]), tape(a[2] * b[0] - a[0] * b[2]),
-                tape(a[0] * b[1] - a[1] * b[0])]
-
-    def add(*vs):
-        return [tape(sum((v[r] for v in vs), sp.S.Zero)) for r in range(3)]
-
-    def scale(k, v):
-        return [tape(k * x) for x in v]
-
-    # joint-frame placements J_{i-1} -> J_i = P_i · motion_i(q_i), P_i = after_{i-1} · before_i
+    g = Graph(exact=True)
+    lift = _Lift(g)
     with rec.timed("kinematics"):
-        R, p, com, inertia = [], [], [], []
-        after_prev = sp.eye(4)
-        for joint, qi in zip(robot.joints, q):
-            before, after = split_transform(joint, robot.convention)
-            P = after_prev * before
-            Pr = _rows(P[:3, :3])
-            if joint.type == REVOLUTE:
-                c, s = tape(sp.cos(qi)), tape(sp.sin(qi))
-                Rz = [[c, -s, 0], [s, c, 0], [0, 0, 1]]
-                R.append([[tape(sum(Pr[r][k] * Rz[k][col] for k in range(3)))
-                           for col in range(3)] for r in range(3)])
-                p.append([tape(P[r, 3]) for r in range(3)])
-            else:
-                R.append([[tape(Pr[r][col]) for col in range(3)] for r in range(3)])
-                p.append([tape(P[r, 3] + Pr[r][2] * qi) for r in range(3)])
-            # COM and inertia of the link in its joint frame: {i} = J_i · after_i
-            a = after
-            c_link = a * sp.Matrix([*joint.link.com, 1])
-            com.append([tape(c_link[r]) for r in range(3)])
-            Ia = a[:3, :3] * joint.link.inertia * a[:3, :3].T
-            inertia.append([[tape(Ia[r, col]) for col in range(3)] for r in range(3)])
-            after_prev = after
+        kind = ScalarKind("symbolic trace", lift, lambda i, x: (g.sin(x), g.cos(x)), g.sign)
+        chain = Chain.from_robot(robot).cast(kind)
+        qs = [g.input(s.name) for s in q]
+        qds = [g.input(s.name) for s in qd]
     tick("kinematics")
-
-    def rnea(velocity, acceleration, gravity):
-        """τ for one choice of q̇, q̈ and gravity (symbolic or zero), as tape names."""
-        w, wd = zero3, zero3
-        vd = [tape(-x) for x in gravity]
-        F, Nm = [], []
-        for i, joint in enumerate(robot.joints):
-            Ri = R[i]
-            w_in, wd_in = matTvec(Ri, w), matTvec(Ri, wd)
-            lin = matTvec(Ri, add(cross(wd, p[i]), cross(w, cross(w, p[i])), vd))
-            z = [0, 0, velocity[i]]
-            zdd = [0, 0, acceleration[i]]
-            if joint.type == REVOLUTE:
-                w = add(w_in, z)
-                wd = add(wd_in, cross(w_in, z), zdd)
-                vd = lin
-            else:
-                w, wd = w_in, wd_in
-                vd = add(lin, scale(2, cross(w, z)), zdd)
-            vdc = add(cross(wd, com[i]), cross(w, cross(w, com[i])), vd)
-            F.append(scale(joint.link.mass, vdc))
-            Iw = [tape(sum(inertia[i][r][c] * wd[c] for c in range(3))) for r in range(3)]
-            Iom = [tape(sum(inertia[i][r][c] * w[c] for c in range(3))) for r in range(3)]
-            Nm.append(add(Iw, cross(w, Iom)))
-        f, nm = zero3, zero3
-        tau = [sp.S.Zero] * n
-        for i in reversed(range(n)):
-            if i + 1 < n:
-                Rf = matvec(R[i + 1], f)
-                nm = add(Nm[i], matvec(R[i + 1], nm), cross(com[i], F[i]), cross(p[i + 1], Rf))
-                f = add(Rf, F[i])
-            else:
-                f, nm = F[i], add(Nm[i], cross(com[i], F[i]))
-            tau[i] = (nm if robot.joints[i].type == REVOLUTE else f)[2]
-        return tau
-
-    zeros = [sp.S.Zero] * n
     with rec.timed("gravity"):
-        G = rnea(zeros, zeros, list(robot.gravity))
+        G = alg.gravity(chain, qs)
     with rec.timed("coriolis vector"):
-        C = rnea(list(qd), zeros, zero3)
+        C = alg.coriolis(chain, qs, qds)
     tick("gravity and Coriolis")
     with rec.timed("mass matrix"):
-        D = [[sp.S.Zero] * n for _ in range(n)]
-        for j in range(n):
-            col = rnea(zeros, [1 if k == j else 0 for k in range(n)], zero3)
-            for i in range(j + 1):              # the upper triangle; D is symmetric
-                D[i][j] = D[j][i] = col[i]
-            D[j][j] = tape(D[j][j] + robot.joints[j].armature)
+        D = alg.crba(chain, qs)
     tick("mass matrix")
-
     with rec.timed("coriolis matrix"):
-        dD = _derivatives(tape, D, q)          # dD[k][i][j] = ∂D_ij/∂q_k
-        N = [[tape(sum(((dD[k][i][j] + dD[j][i][k] - dD[i][j][k]) * qd[k] for k in range(n)),
-                       sp.S.Zero) / 2) for j in range(n)] for i in range(n)]
+        N = alg.coriolis_matrix(chain, qs, qds)
     tick("coriolis matrix")
 
-    D_m, C_m, N_m, G_m = (sp.ImmutableMatrix(x) for x in (D, C, N, G))
+    with rec.timed("subexpressions"):
+        outputs = [x for row in D for x in row] + list(C) + [x for row in N for x in row] + list(G)
+        printer = _SympyPrinter(g, lift.opaque, free_prefix(robot))
+        exprs = printer.print(outputs)
+    k = 0
+    D_m = sp.ImmutableMatrix(n, n, exprs[k:k + n * n]); k += n * n
+    C_m = sp.ImmutableMatrix(exprs[k:k + n]); k += n
+    N_m = sp.ImmutableMatrix(n, n, exprs[k:k + n * n]); k += n * n
+    G_m = sp.ImmutableMatrix(exprs[k:k + n])
     b = friction_vector(robot)
-    rec.add("subexpressions", (), len(tape.items))
-    for kind, value in (("mass_matrix", D_m), ("coriolis_vector", C_m),
-                        ("coriolis_matrix", N_m), ("gravity", G_m), ("friction", b)):
-        rec.add(kind, (), value)
+    rec.add("subexpressions", (), len(printer.subexpressions))
+    for kind_, value in (("mass_matrix", D_m), ("coriolis_vector", C_m),
+                         ("coriolis_matrix", N_m), ("gravity", G_m), ("friction", b)):
+        rec.add(kind_, (), value)
     model = DynamicModel(robot, "newton-euler", D_m, C_m, N_m, G_m, b, derivation=rec,
-                         subexpressions=_prune(tape, [D_m, C_m, N_m, G_m]))
+                         subexpressions=printer.subexpressions)
     for i in range(n):
         rec.add("torque", i + 1, model.tau[i])
     tick("done")
     return model
 
 
-def _derivatives(tape: Tape, D, q):
-    """Forward-mode ∂/∂q_k of every D entry, along the subexpressions in evaluation order."""
-    n = len(D)
-    needed = {s for s, _ in _prune(tape, [sp.Matrix(D)])}
-    deriv: list[dict] = [dict() for _ in range(n)]     # deriv[k][name] = ∂name/∂q_k
-
-    def of(e, k):
-        out = sp.S.Zero
-        for f in sp.sympify(e).free_symbols:
-            df = sp.S.One if f == q[k] else deriv[k].get(f, sp.S.Zero)
-            if df != 0:
-                out += sp.diff(e, f) * df
-        return tape(out) if out != 0 else sp.S.Zero
-
-    for s, e in list(tape.items):                   # the tape grows as derivatives are added
-        if s in needed:
-            for k in range(n):
-                ds = of(e, k)
-                if ds != 0:
-                    deriv[k][s] = ds
-    return [[[of(D[i][j], k) for j in range(n)] for i in range(n)] for k in range(n)]
+def _neg(e):
+    return -e if e.is_Number else sp.Mul(sp.S.NegativeOne, e, evaluate=False)
 
 
-def _prune(tape: Tape, outputs) -> list[tuple[sp.Symbol, sp.Expr]]:
-    """Only the subexpressions the outputs need, in evaluation order."""
-    needed: set = set()
-    stack = [s for m in outputs for e in m for s in sp.sympify(e).free_symbols if s in tape.defs]
-    while stack:
-        s = stack.pop()
-        if s in needed:
-            continue
-        needed.add(s)
-        stack.extend(t for t in tape.defs[s].free_symbols if t in tape.defs and t not in needed)
-    return [(s, e) for s, e in tape.items if s in needed]
+class _SympyPrinter:
+    """Traced values -> SymPy: values used twice or more are named, the rest written inline."""
+
+    def __init__(self, graph: Graph, opaque: dict, prefix: str):
+        self.g, self.opaque, self.prefix = graph, opaque, prefix
+        self.subexpressions: list[tuple[sp.Symbol, sp.Expr]] = []
+
+    def print(self, outputs) -> list[sp.Expr]:
+        nodes = self.g.schedule(outputs)
+        uses: dict[int, int] = {}
+        for x in nodes:
+            for y in (x.a, x.b):
+                if isinstance(y, Node):
+                    uses[y.i] = uses.get(y.i, 0) + 1
+        for o in outputs:
+            if isinstance(o, Node):
+                uses[o.i] = uses.get(o.i, 0) + 2         # outputs are referenced by name
+        expr: dict[int, sp.Expr] = {}
+
+        def of(x):
+            if not isinstance(x, Node):
+                return sp.Rational(x.numerator, x.denominator) if isinstance(x, Fraction) \
+                    else sp.sympify(x)
+            if x.op == INPUT:
+                return self.opaque.get(x.a) if x.a in self.opaque else sp.Symbol(x.a)
+            return expr[x.i]
+
+        for x in nodes:
+            a = of(x.a)
+            b = of(x.b) if x.b is not None else None
+            op = x.op
+            # unevaluated: the trace has already shared and folded all it could, and SymPy's
+            # canonicalisation of every small sum would cost most of the derivation's time
+            if op == ADD:
+                e = sp.Add(a, b, evaluate=False)
+            elif op == SUB:
+                e = sp.Add(a, _neg(b), evaluate=False)
+            elif op == MUL:
+                e = sp.Mul(a, b, evaluate=False)
+            elif op == DIV:
+                e = sp.Mul(a, sp.Pow(b, -1, evaluate=False), evaluate=False)
+            elif op == NEG:
+                e = _neg(a)
+            elif op == SIN:
+                e = sp.sin(a)
+            elif op == COS:
+                e = sp.cos(a)
+            elif op == SIGN:
+                e = sp.sign(a)
+            else:                      # pragma: no cover
+                raise ValueError(op)
+            if uses.get(x.i, 0) > 1 and not (e.is_Atom or (e.is_Mul and len(e.args) == 2
+                                                             and e.args[0].is_Number
+                                                             and e.args[1].is_Atom)):
+                name = sp.Symbol(f"{self.prefix}{len(self.subexpressions)}")
+                self.subexpressions.append((name, e))
+                e = name
+            expr[x.i] = e
+        return [of(o) for o in outputs]
