@@ -200,6 +200,9 @@ class TrigPoly:
             other = self.ctx.poly(other)
         return TrigPoly(self.ctx, dict(self.terms))._add_in_place(other, -1)
 
+    def __rsub__(self, other):
+        return (-self) + other
+
     def __neg__(self):
         return TrigPoly(self.ctx, {k: -c for k, c in self.terms.items()})
 
