@@ -20,7 +20,7 @@ recorded steps of the Newton-Euler derivation read them.
 """
 from __future__ import annotations
 
-from .scalars import add, is_zero, mul, sub
+from .scalars import add, is_zero, mul, sub, value_of
 from .vec3 import cross, matvec, vadd, vscale, zeros
 
 
@@ -96,10 +96,10 @@ def rnea(chain, q, qd, qdd, gravity=True, data: dict | None = None):
 
 
 def friction(chain, qd):
-    """b(q̇) = viscous q̇ + coulomb sign(q̇)."""
+    """b(q̇) = viscous q̇ + coulomb sign(q̇) (sign' = 0: a dual q̇ differentiates only the first)."""
     sign = chain.kind.sign
     return [add(mul(chain.viscous[i], qd[i]),
-                0 if is_zero(chain.coulomb[i]) else mul(chain.coulomb[i], sign(qd[i])))
+                0 if is_zero(chain.coulomb[i]) else mul(chain.coulomb[i], sign(value_of(qd[i]))))
             for i in range(chain.n)]
 
 
