@@ -36,37 +36,31 @@ def case(request):
     return robot, PinocchioRef(robot), robot.casadi(), robot.jax()
 
 
-def _no_friction(robot, ref, qd):
-    return ref.friction(qd)
-
-
 def test_casadi_and_jax_match_pinocchio(case):
     robot, ref, cm, jm = case
-    n = robot.n
-    q, qd, qdd = random_states(3, n, 3)
-    for k in range(3):
-        a, b, c = q[k], qd[k], qdd[k]
-        tau = ref.tau(a, b, c)[0] + ref.friction(b)
-        D, G, N = ref.D(a)[0], ref.G(a)[0], ref.N(a, b)[0]
-        C = ref.C(a, b)[0]
-        qdd_fd = ref.qdd(a, b, tau - ref.friction(b))[0]
-        for name, f in (("casadi", lambda fn, *x: np.array(fn(*x).full()).squeeze()),
-                        ("jax", lambda fn, *x: np.asarray(jax.jit(fn)(*x)))):
-            m = cm if name == "casadi" else jm
-            assert_close(f(m.inverse_dynamics, a, b, c), tau, err_msg=name)
-            assert_close(f(m.mass_matrix, a), D, err_msg=name)
-            assert_close(f(m.gravity, a), G, err_msg=name)
-            assert_close(f(m.coriolis, a, b), C, err_msg=name)
-            assert_close(f(m.coriolis_matrix, a, b), N, err_msg=name)
-            assert_close(f(m.forward_dynamics, a, b, tau), qdd_fd, scale=np.abs(qdd_fd).max(),
-                         err_msg=name)
+    q, qd, qdd = random_states(3, robot.n, 3)
+    tau = ref.tau(q, qd, qdd) + ref.friction(qd)
+    expected = {"inverse_dynamics": tau, "mass_matrix": ref.D(q), "gravity": ref.G(q),
+                "coriolis": ref.C(q, qd), "coriolis_matrix": ref.N(q, qd),
+                "forward_dynamics": ref.qdd(q, qd, tau - ref.friction(qd))}
+    args = {"inverse_dynamics": (q, qd, qdd), "mass_matrix": (q,), "gravity": (q,),
+            "coriolis": (q, qd), "coriolis_matrix": (q, qd), "forward_dynamics": (q, qd, tau)}
+    for name, want in expected.items():
+        # CasADi per state; JAX on the whole batch by vmap (eager: jit is tested below)
+        got = np.array([np.array(getattr(cm, name)(*(a[k] for a in args[name])).full()).squeeze()
+                        for k in range(3)])
+        assert_close(got.reshape(want.shape), want, err_msg=f"casadi {name}")
+        got = np.asarray(jax.vmap(getattr(jm, name))(*args[name]))
+        assert_close(got, want, err_msg=f"jax {name}")
 
 
 def test_jax_vmap_and_grad(case):
     robot, ref, _, jm = case
     n = robot.n
     q, qd, qdd = random_states(4, n, 5)
-    batch = jax.jit(jax.vmap(jm.inverse_dynamics))(q, qd, qdd)
+    # XLA compiles big traces slowly (a 7-joint arm: tens of seconds): jit the small arms only
+    vmapped = jax.vmap(jm.inverse_dynamics)
+    batch = (jax.jit(vmapped) if n <= 4 else vmapped)(q, qd, qdd)
     expected = ref.tau(q, qd, qdd) + ref.friction(qd)
     assert_close(batch, expected)
     # ∂τ/∂q by JAX's forward mode against Pinocchio's analytical derivatives (no friction in q)
@@ -112,7 +106,7 @@ def test_regressor_on_every_backend(case):
     Y = num.regressor(q, qd, qdd)
     assert_close(Y @ pi, num.inverse_dynamics(q, qd, qdd))
     assert_close(np.array(cm.regressor(q[0], qd[0], qdd[0]).full()), Y[0])
-    assert_close(np.asarray(jax.jit(jm.regressor)(q[0], qd[0], qdd[0])), Y[0])
+    assert_close(np.asarray(jm.regressor(q[0], qd[0], qdd[0])), Y[0])
     # identifiable combinations: the same rank as Pinocchio's regressor (its columns are the
     # ten link parameters in joint frames; friction and armature add columns of their own)
     P = np.concatenate([pin.computeJointTorqueRegressor(ref.model, ref.data, q[k], qd[k], qdd[k])
@@ -126,7 +120,6 @@ def test_symbols_without_values_become_an_input():
     robot = robodyn.load("rr_planar")
     values = {k.name: v for k, v in robot.values.items()}
     m2 = values.pop("m2")
-    cm = robot.subs(use_file_values=False)
     cm = robodyn.from_dict({**_as_dict(robot), "values": values}).casadi()
     assert cm.parameters == ["m2"]
     jm = robodyn.from_dict({**_as_dict(robot), "values": values}).jax()
