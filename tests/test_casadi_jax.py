@@ -155,3 +155,25 @@ def test_casadi_opti_trajectory_optimisation():
         k1 = f(x); k2 = f(x + dt / 2 * k1); k3 = f(x + dt / 2 * k2); k4 = f(x + dt * k3)
         x1 = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         np.testing.assert_allclose(x1, np.concatenate([q[k + 1], qd[k + 1]]), rtol=1e-6, atol=1e-8)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("index", [0, 3])
+def test_compiled_derivatives_and_regressor(index):
+    """Generated C (robot.compile(), built on first use) against Pinocchio and NumPy, one state
+    and a batch."""
+    robot = random_robot(*CASES[index])
+    ref, num, c = PinocchioRef(robot), robot.numeric(), robot.compile()
+    q, qd, qdd = random_states(8, robot.n, 4)
+    dq, dqd = c.inverse_dynamics_derivatives(q, qd, qdd)
+    for k in range(4):
+        pin.computeRNEADerivatives(ref.model, ref.data, q[k], qd[k], qdd[k])
+        assert_close(dq[k], ref.data.dtau_dq)
+        assert_close(dqd[k] - np.diag(ref.viscous), ref.data.dtau_dv)
+    one = c.inverse_dynamics_derivatives(q[0], qd[0], qdd[0])
+    assert_close(one[0], dq[0], rtol=1e-14)
+    tau = num.inverse_dynamics(q, qd, qdd)
+    for got, want in zip(c.forward_dynamics_derivatives(q, qd, tau),
+                         num.forward_dynamics_derivatives(q, qd, tau)):
+        assert_close(got, want)
+    assert_close(c.regressor(q, qd, qdd), num.regressor(q, qd, qdd))

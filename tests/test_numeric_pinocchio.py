@@ -465,7 +465,7 @@ def test_chain_model_frames_match_robodyn_link_transforms():
         frame = np.eye(4)                                        # base -> frame i-1
         joint_frame = np.eye(4)                                  # base -> J_i
         for i, joint in enumerate(robot.joints):
-            J = chain.joints(q.tolist())[i]
+            J = chain.transforms(q.tolist())[i]
             R, p = np.array(J.R, dtype=float), np.array(J.p, dtype=float)
             step = np.eye(4)
             step[:3, :3], step[:3, 3] = R, p

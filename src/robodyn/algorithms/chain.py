@@ -176,7 +176,7 @@ class CastChain:
     def sincos(self, i: int, qi):
         return dual_sincos(lambda x: self.kind.sincos(i, x), qi)
 
-    def joints(self, q) -> list["JointTransform"]:
+    def transforms(self, q) -> list["JointTransform"]:
         return [JointTransform(self, i, q[i]) for i in range(self.n)]
 
 

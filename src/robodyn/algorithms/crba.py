@@ -21,7 +21,7 @@ from .vec3 import cross, dot, vadd, vscale
 def crba(chain, q):
     """D(q) as an n x n list of lists (symmetric, armature on the diagonal)."""
     n = chain.n
-    joints = chain.joints(q)
+    joints = chain.transforms(q)
     D = [[0] * n for _ in range(n)]
     mc = hc = Ic = None
     for i in range(n - 1, -1, -1):

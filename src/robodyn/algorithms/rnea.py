@@ -39,7 +39,7 @@ def rnea(chain, q, qd, qdd, gravity=True, data: dict | None = None):
     gravity: True (the chain's), False (none) or a 3-vector acceleration.
     """
     n = chain.n
-    joints = chain.joints(q)
+    joints = chain.transforms(q)
     g = chain.gravity if gravity is True else (zeros(3) if gravity is False else list(gravity))
     w, wd, a = zeros(3), zeros(3), [-x for x in g]
     U = None

@@ -43,7 +43,7 @@ def default_prefix(source: str) -> str:
 
 def cmd_codegen(args) -> int:
     from ..numeric import NumericError
-    from ..codegen.codemodel import generate
+    from ..codegen.codemodel import ALL_FUNCTIONS, generate
     from ..codegen.printers import sources
 
     robot = load_robot(args.robot)
@@ -61,7 +61,8 @@ def cmd_codegen(args) -> int:
             from ..numeric.symbolic import parameter_table
             parameter_table(robot, values)             # fail early, naming what is missing
             source = robot.subs(values).derive(method="newton-euler")
-        cm = generate(source, values=values, search=not args.no_search)
+        cm = generate(source, values=values, search=not args.no_search,
+                      functions=tuple(ALL_FUNCTIONS))
     except NumericError as exc:
         raise UserError(str(exc)) from None
     files = sources(cm, args.lang, prefix)

@@ -16,6 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import algorithms as alg
+from ..algorithms import derivatives
+from ..algorithms.regressor import regressor
 from ..algorithms.chain import CastChain, ScalarKind
 from ..algorithms.chain import Options as ChainOptions
 from ..algorithms.forward_dynamics import SingularMassMatrix, ldlt_solve  # noqa: F401
@@ -93,6 +95,14 @@ def trace(chain: CastChain, graph: Graph, name: str, options: Options = Options(
         return alg.friction(tc, inputs("qd"))
     if name == "forward_dynamics":
         return alg.forward_dynamics(tc, q, inputs("qd"), inputs("tau"))
+    if name == "inverse_dynamics_derivatives":
+        blocks = derivatives.inverse_dynamics_derivatives(tc, q, inputs("qd"), inputs("qdd"))
+        return [x for block in blocks for row in block for x in row]
+    if name == "forward_dynamics_derivatives":
+        blocks = derivatives.forward_dynamics_derivatives(tc, q, inputs("qd"), inputs("tau"))
+        return [x for block in blocks for row in block for x in row]
+    if name == "regressor":
+        return [x for row in regressor(tc, q, inputs("qd"), inputs("qdd")) for x in row]
     raise KeyError(name)
 
 

@@ -14,7 +14,9 @@ from ..algorithms.trace import Graph, Node, count_ops
 from ..numeric.kinds import numeric_chain
 from .algorithms import Options, SingularMassMatrix, trace
 
-# name: (arguments, output name, output shape kind, one-line doc)
+# name: (arguments, output name, output shape kind, one-line doc); the kinds are
+# "vector" (n), "matrix" (n x n), "stack2"/"stack3" (2 or 3 n x n matrices, stored as one
+# 2n x n or 3n x n matrix) and "regressor" (n x p); matrices are row-major
 FUNCTIONS = {
     "inverse_dynamics": (("q", "qd", "qdd"), "tau", "vector",
                          "tau = D(q) qdd + C(q, qd) + G(q) + b(qd) (armature and friction included)"),
@@ -28,6 +30,18 @@ FUNCTIONS = {
     "forward_dynamics": (("q", "qd", "tau"), "qdd", "vector",
                          "qdd with D(q) qdd = tau - C(q, qd) - G(q) - b(qd) (unrolled LDL^T solve)"),
 }
+# generated on request (robot.compile() builds them on first use; `robodyn codegen` prints all)
+EXTRA_FUNCTIONS = {
+    "inverse_dynamics_derivatives": (("q", "qd", "qdd"), "dtau", "stack2",
+                                     "[dtau/dq; dtau/dqd] of tau = D qdd + C + G + b, two n x n "
+                                     "blocks stacked (row i of a block: tau_i)"),
+    "forward_dynamics_derivatives": (("q", "qd", "tau"), "dqdd", "stack3",
+                                     "[dqdd/dq; dqdd/dqd; inverse of D(q)], three n x n blocks"),
+    "regressor": (("q", "qd", "qdd"), "Y", "regressor",
+                  "Y(q, qd, qdd) with tau = Y pi, pi the standard inertial parameters per link "
+                  "(m, m c, inertia about the link frame's origin) plus armature and friction"),
+}
+ALL_FUNCTIONS = {**FUNCTIONS, **EXTRA_FUNCTIONS}
 ARG_DOC = {"q": "joint positions", "qd": "joint velocities", "qdd": "joint accelerations",
            "tau": "joint torques/forces"}
 
@@ -37,7 +51,7 @@ class Function:
     name: str
     args: tuple[str, ...]
     output: str
-    kind: str                      # "vector" (n) or "matrix" (n x n, row-major)
+    kind: str                      # see FUNCTIONS: vector, matrix, stack2, stack3, regressor
     doc: str
     graph: Graph
     values: list                   # flat outputs (floats or Nodes)
@@ -46,9 +60,26 @@ class Function:
     options: Options | None
     route: str = "recursive"       # or "symbolic": traced from a DynamicModel's closed form
 
+    rows: int = 0                  # the output is `rows` values, or a rows x cols matrix
+    cols: int | None = None
+
     @property
     def size(self) -> int:
         return len(self.values)
+
+    @property
+    def shape(self) -> tuple:
+        return (self.rows,) if self.cols is None else (self.rows, self.cols)
+
+
+def output_shape(kind: str, n: int, size: int) -> tuple[int, int | None]:
+    """(rows, cols) of a function's flat output of `size` values (cols None: a vector)."""
+    if kind == "vector":
+        return n, None
+    if kind == "regressor":
+        return n, size // n
+    blocks = {"matrix": 1, "stack2": 2, "stack3": 3}[kind]
+    return blocks * n, n
 
 
 @dataclass
@@ -60,14 +91,14 @@ class CodeModel:
     unavailable: dict[str, str] = field(default_factory=dict)     # name: why not generated
 
     def op_table(self) -> str:
-        rows = [f"{'function':<18} {'add':>6} {'mul':>6} {'div':>4} {'neg':>4} {'trig':>5} "
+        rows = [f"{'function':<28} {'add':>6} {'mul':>6} {'div':>4} {'neg':>4} {'trig':>5} "
                 f"{'flops':>6}"]
         for f in self.functions.values():
             o = f.ops
-            rows.append(f"{f.name:<18} {o['add']:>6} {o['mul']:>6} {o['div']:>4} {o['neg']:>4} "
+            rows.append(f"{f.name:<28} {o['add']:>6} {o['mul']:>6} {o['div']:>4} {o['neg']:>4} "
                         f"{o['trig']:>5} {o['flops']:>6}")
         for name, why in self.unavailable.items():
-            rows.append(f"{name:<18} not generated: {why}")
+            rows.append(f"{name:<28} not generated: {why}")
         return "\n".join(rows)
 
 
@@ -84,12 +115,14 @@ def _variants(name: str, search: bool):
 
 
 def trace_function(chain: CastChain, name: str, options: Options) -> Function:
-    args, output, kind, doc = FUNCTIONS[name]
+    args, output, kind, doc = ALL_FUNCTIONS[name]
     g = Graph(factor=options.factor, assoc=options.assoc)
     values = trace(chain, g, name, options)
-    assert len(values) == (chain.n if kind == "vector" else chain.n * chain.n)
+    rows, cols = output_shape(kind, chain.n, len(values))
+    assert len(values) == rows * (cols or 1)
     nodes = g.schedule(values)
-    return Function(name, args, output, kind, doc, g, values, nodes, count_ops(nodes), options)
+    return Function(name, args, output, kind, doc, g, values, nodes, count_ops(nodes), options,
+                    rows=rows, cols=cols)
 
 
 def _cost(f: Function):
@@ -151,14 +184,17 @@ def _is_model(source) -> bool:
 
 def _trace_closed_form(model, values, name: str) -> Function | None:
     from .symbolic import trace_symbolic
+    if name not in FUNCTIONS:
+        return None
     args, output, kind, doc = FUNCTIONS[name]
     g = Graph()
     values_out = trace_symbolic(model, values, name, g)
     if values_out is None:
         return None
     nodes = g.schedule(values_out)
+    rows, cols = output_shape(kind, model.n, len(values_out))
     return Function(name, args, output, kind, doc, g, values_out, nodes, count_ops(nodes), None,
-                    route="symbolic")
+                    route="symbolic", rows=rows, cols=cols)
 
 
 def as_chain(source, values=None) -> CastChain:
@@ -174,4 +210,4 @@ def as_chain(source, values=None) -> CastChain:
     return numeric_chain(robot, values)
 
 
-__all__ = ["FUNCTIONS", "Function", "CodeModel", "generate", "trace_function", "as_chain"]
+__all__ = ["FUNCTIONS", "EXTRA_FUNCTIONS", "ALL_FUNCTIONS", "output_shape", "Function", "CodeModel", "generate", "trace_function", "as_chain"]

@@ -41,7 +41,7 @@ import numpy as np
 
 from ..numeric.base import NumericDynamics, NumericError
 from ..registry import provides
-from .codemodel import FUNCTIONS, _is_model, as_chain, generate
+from .codemodel import EXTRA_FUNCTIONS, FUNCTIONS, _is_model, as_chain, generate
 from .printers import c_source
 
 PREFIX = "robodyn_"
@@ -167,7 +167,7 @@ def python_shim(cm, prefix: str, module: str) -> str:
     for f in cm.functions.values():
         k = len(f.args)
         names.append(f.name)
-        matrix = f.kind == "matrix"
+        matrix = f.cols is not None
         ins = ", ".join(f"(const double *)PyArray_DATA(a[{i}])" for i in range(k))
         call = f"{prefix}{f.name}_batch((long)count, {ins}, (double *)PyArray_DATA(out), (int)threads);"
         out += [f"static PyObject *py_{f.name}(PyObject *self, PyObject *const *args, Py_ssize_t nargs)",
@@ -191,7 +191,8 @@ def python_shim(cm, prefix: str, module: str) -> str:
                 "    if (nd > NPY_MAXDIMS - 1) Py_RETURN_NONE;",
                 f"    count = PyArray_SIZE(a[0]) / {n};",
                 "    memcpy(dims, PyArray_DIMS(a[0]), (size_t)nd * sizeof(npy_intp));",
-                (f"    dims[nd] = {n};" if matrix else "    (void)0;"),
+                (f"    dims[nd - 1] = {f.rows}; dims[nd] = {f.cols};" if matrix
+                 else f"    dims[nd - 1] = {f.rows};"),
                 f"    if (nargs == {k + 2}) {{   /* into the caller's array: exact shape, writable */",
                 f"        out = rd_arg(args[{k + 1}], nd{' + 1' if matrix else ''}, dims);",
                 "        if (out == NULL || !PyArray_ISWRITEABLE(out)) Py_RETURN_NONE;",
@@ -306,7 +307,8 @@ def _supports(cc: str, flag: str) -> bool:
 @provides("model.compile")
 def compile_model(source, values=None, *, threads: int | None = None, cache_dir=None,
                   compiler: str | None = None, flags=None, openmp: bool = True,
-                  python_entry: bool = True, search: bool = True, route: str = "auto"):
+                  python_entry: bool = True, search: bool = True, route: str = "auto",
+                  functions=None):
     """A `CompiledDynamics` of a numeric robot, a DynamicModel or a numeric chain.
 
     source       Robot (numeric, or with `values` for its parameters), DynamicModel,
@@ -321,6 +323,8 @@ def compile_model(source, values=None, *, threads: int | None = None, cache_dir=
     compiler     C compiler (default $CC, cc, gcc, clang); flags replace DEFAULT_FLAGS
     openmp       compile with -fopenmp when the compiler supports it
     python_entry also build the fast one-call entry point when Python.h is available
+    functions    names to generate (default: codemodel.FUNCTIONS; the derivatives and the
+                 regressor, EXTRA_FUNCTIONS, are built on their first call)
 
     Without a usable compiler this warns and returns `RecursiveNumeric(robot, values)`.
     """
@@ -331,6 +335,14 @@ def compile_model(source, values=None, *, threads: int | None = None, cache_dir=
         raise ValueError(f"route {route!r}: use auto, recursive or symbolic")
     chain = as_chain(source, values)
     robot = getattr(source, "robot", source)
+    if functions is None:
+        def extra():
+            """The derivatives and the regressor, compiled on first use (a library of their own)."""
+            return compile_model(chain, threads=threads, cache_dir=cache_dir, compiler=compiler,
+                                 flags=flags, openmp=openmp, python_entry=python_entry,
+                                 search=False, functions=tuple(EXTRA_FUNCTIONS))
+    else:
+        extra = None
     closed = _is_model(source) or (hasattr(source, "joints") and (
         route == "symbolic" or (route == "auto" and source.n <= 3)))
     cc = find_compiler(compiler)
@@ -343,7 +355,7 @@ def compile_model(source, values=None, *, threads: int | None = None, cache_dir=
     for part in ("robodyn-codegen-1", _generator_hash(), _compiler_id(cc), " ".join(flags),
                  str(openmp), str(python), _cpu_id(), sys.implementation.cache_tag,
                  sysconfig.get_config_var("EXT_SUFFIX") or "", np.__version__, str(search),
-                 "closed form too" if closed else "recursive"):
+                 "closed form too" if closed else "recursive", ",".join(functions or ())):
         key.update(part.encode() + b"\0")
     key.update(_chain_bytes(chain))
     digest = key.hexdigest()[:24]
@@ -356,7 +368,8 @@ def compile_model(source, values=None, *, threads: int | None = None, cache_dir=
     if lib.exists() and meta_path.exists():
         try:
             meta = json.loads(meta_path.read_text())
-            return CompiledDynamics(lib, meta, module, threads=threads, robot=robot, chain=chain)
+            return CompiledDynamics(lib, meta, module, threads=threads, robot=robot, chain=chain,
+                                    extra=extra)
         except (OSError, ValueError, KeyError, AttributeError):
             meta = None                  # unreadable or damaged: build it again
     if meta is None:
@@ -366,20 +379,23 @@ def compile_model(source, values=None, *, threads: int | None = None, cache_dir=
             target = robot.subs(values).derive(method="newton-euler")
         else:
             target = chain
-        cm = generate(target, values=None if target is chain else values, search=search)
+        cm = generate(target, values=None if target is chain else values, search=search,
+                      functions=functions)
         try:
             lib = build_library(cm, directory, module, cc, flags, openmp, python)
         except (CompileError, OSError, subprocess.SubprocessError) as exc:
             return _fallback(robot, values, chain, f"compiling the generated C failed: {exc}")
         meta = {"name": cm.name, "n": cm.n,
-                "functions": {f.name: {"kind": f.kind, "args": list(f.args), "ops": f.ops,
+                "functions": {f.name: {"kind": f.kind, "rows": f.rows, "cols": f.cols,
+                                       "args": list(f.args), "ops": f.ops,
                                        "route": f.route} for f in cm.functions.values()},
                 "unavailable": cm.unavailable, "python": python, "openmp": openmp,
                 "compiler": _compiler_id(cc), "flags": list(flags)}
         tmp = meta_path.with_suffix(".json.part")
         tmp.write_text(json.dumps(meta, indent=1))
         os.replace(tmp, meta_path)
-    return CompiledDynamics(lib, meta, module, threads=threads, robot=robot, chain=chain)
+    return CompiledDynamics(lib, meta, module, threads=threads, robot=robot, chain=chain,
+                            extra=extra)
 
 
 def _fallback(robot, values, chain, why: str):
@@ -411,7 +427,8 @@ class CompiledDynamics(NumericDynamics):
     """
     route = "compiled"
 
-    def __init__(self, library, meta: dict, module: str, threads=None, robot=None, chain=None):
+    def __init__(self, library, meta: dict, module: str, threads=None, robot=None, chain=None,
+                 extra=None):
         self.library = Path(library)
         self.meta = meta
         self.n = int(meta["n"])
@@ -421,6 +438,7 @@ class CompiledDynamics(NumericDynamics):
         self.threads = _default_threads() if threads is None else max(1, int(threads))
         self.ops = {k: v["ops"] for k, v in meta["functions"].items()}
         self.unavailable = dict(meta.get("unavailable", {}))
+        self._extra_builder, self._extra = extra, None
         self._lib = ctypes.CDLL(str(self.library))
         self._c = {}
         for name, info in meta["functions"].items():
@@ -453,8 +471,8 @@ class CompiledDynamics(NumericDynamics):
         arrays = self._states(*arrays)
         ins = [np.ascontiguousarray(a, dtype=np.float64) for a in arrays]
         batch = ins[0].shape[:-1]
-        kind = self.meta["functions"][name]["kind"]
-        shape = batch + ((self.n,) if kind == "vector" else (self.n, self.n))
+        info = self.meta["functions"][name]
+        shape = batch + ((info["rows"],) if info["cols"] is None else (info["rows"], info["cols"]))
         if out is not None:
             if (not isinstance(out, np.ndarray) or out.shape != shape or out.dtype != np.float64
                     or not out.flags.c_contiguous or not out.flags.writeable):
@@ -529,6 +547,42 @@ class CompiledDynamics(NumericDynamics):
             if res is not None:
                 return res
         return self._call("forward_dynamics", q, qd, tau, out=out)
+
+    # -- derivatives and the regressor: a second library, compiled on the first call ------------
+    def _extras(self, name):
+        if name in self._c:
+            return self
+        if self._extra is None and self._extra_builder is not None:
+            self._extra = self._extra_builder()
+        if self._extra is None or name not in getattr(self._extra, "_c", {}):
+            why = getattr(self._extra, "unavailable", {}).get(name, "not generated")
+            raise NumericError(f"{self.name}: {name} is not available: {why}")
+        return self._extra
+
+    def _extra_call(self, name, *arrays):
+        lib = self._extras(name)
+        py = lib._py.get(name)
+        if py is not None and all(a is not None for a in arrays):
+            res = py(*arrays, self.threads)         # float64 arrays of one shape: straight to C
+            if res is not None:
+                return res
+        return lib._call(name, *arrays)
+
+    def inverse_dynamics_derivatives(self, q, qd, qdd):
+        """(∂τ/∂q, ∂τ/∂q̇), each (..., n, n) with [..., i, k] = ∂τ_i/∂x_k (friction included)."""
+        out = self._extra_call("inverse_dynamics_derivatives", q, qd, qdd)
+        n = self.n
+        return out[..., :n, :], out[..., n:, :]
+
+    def forward_dynamics_derivatives(self, q, qd, tau):
+        """(∂q̈/∂q, ∂q̈/∂q̇, D⁻¹), each (..., n, n)."""
+        out = self._extra_call("forward_dynamics_derivatives", q, qd, tau)
+        n = self.n
+        return out[..., :n, :], out[..., n:2 * n, :], out[..., 2 * n:, :]
+
+    def regressor(self, q, qd=None, qdd=None):
+        """Y(q, q̇, q̈) (..., n, p) with τ = Y π (π: robot.standard_parameters())."""
+        return self._extra_call("regressor", q, qd, qdd)
 
     def mass_matrix_dot(self, q, qd):
         """Ḋ(q, q̇) = N + Nᵀ (exact: N is the Christoffel matrix)."""

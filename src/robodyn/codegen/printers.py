@@ -148,7 +148,7 @@ def _op_comment(f: Function) -> str:
 
 def _arg_lines(f: Function, n: int, indexing: str, out_word: str = "returns") -> list[str]:
     lines = [f"{a}: {ARG_DOC[a]} [{n}]" for a in f.args]
-    shape = f"[{n}]" if f.kind == "vector" else f"[{n} x {n}]{indexing}"
+    shape = f"[{f.rows}]" if f.cols is None else f"[{f.rows} x {f.cols}]{indexing}"
     lines.append(f"{out_word} {f.output}: {shape}")
     return lines
 
@@ -296,7 +296,7 @@ def c_source(cm: CodeModel, prefix: str, header_name: str | None = None,
         out.append(f"void {prefix}{f.name}_batch(long count, {args}, double *{f.output}, int threads);")
     out.append("")
     for f in chosen:
-        width = n if f.kind == "vector" else n * n
+        width = f.size
         out.append("#if RD_SCALAR")
         out += _c_kernel(f, n, vector=False)
         out.append("#endif")
@@ -428,12 +428,12 @@ def python_source(cm: CodeModel, prefix: str = "") -> str:
                 names = [f"{a}{i}" for i in range(n)]
                 out.append(f"    {', '.join(names)}{',' if n == 1 else ''} = {a}")
         out += [f"    {name} = {text}" for name, text in body.assignments]
-        if f.kind == "vector":
+        if f.cols is None:
             out.append(f"    return [{', '.join(rets)}]")
         else:
             out.append("    return [")
-            for i in range(n):
-                out.append(f"        [{', '.join(rets[i * n:(i + 1) * n])}],")
+            for i in range(f.rows):
+                out.append(f"        [{', '.join(rets[i * f.cols:(i + 1) * f.cols])}],")
             out.append("    ]")
         out += ["", ""]
     for name, why in cm.unavailable.items():
@@ -456,7 +456,7 @@ def octave_sources(cm: CodeModel, prefix: str = "") -> dict[str, str]:
         for line in _arg_lines(f, n, ""):
             out.append(f"  %   {line}")
         out.append(f"  %   Batches: each argument may be an m x {n} matrix (one state per row);")
-        shape = f"m x {n}" if f.kind == "vector" else f"m x {n} x {n}"
+        shape = f"m x {f.rows}" if f.cols is None else f"m x {f.rows} x {f.cols}"
         out.append(f"  %   then {f.output} is {shape}.")
         out.append(f"  %   Cost per state: {_op_comment(f)}.")
         first = f.args[0]
@@ -472,20 +472,20 @@ def octave_sources(cm: CodeModel, prefix: str = "") -> dict[str, str]:
                     out.append(f"  {a}{i + 1} = {a}(:, {i + 1});")
         out.append(f"  m = size({first}, 1);")
         out += [f"  {name} = {text};" for name, text in body.assignments]
-        if f.kind == "vector":
-            out.append(f"  {f.output} = zeros(m, {n});")
-            for i in range(n):
+        if f.cols is None:
+            out.append(f"  {f.output} = zeros(m, {f.rows});")
+            for i in range(f.rows):
                 out.append(f"  {f.output}(:, {i + 1}) = {rets[i]};")
             out.append("  if one")
             out.append(f"    {f.output} = {f.output}.';")
             out.append("  end")
         else:
-            out.append(f"  {f.output} = zeros(m, {n}, {n});")
-            for i in range(n):
-                for j in range(n):
-                    out.append(f"  {f.output}(:, {i + 1}, {j + 1}) = {rets[i * n + j]};")
+            out.append(f"  {f.output} = zeros(m, {f.rows}, {f.cols});")
+            for i in range(f.rows):
+                for j in range(f.cols):
+                    out.append(f"  {f.output}(:, {i + 1}, {j + 1}) = {rets[i * f.cols + j]};")
             out.append("  if one")
-            out.append(f"    {f.output} = reshape({f.output}, {n}, {n});")
+            out.append(f"    {f.output} = reshape({f.output}, {f.rows}, {f.cols});")
             out.append("  end")
         out.append("end")
         out.append("")
@@ -525,15 +525,15 @@ def julia_source(cm: CodeModel, prefix: str = "", module: str | None = None) -> 
                 if f"{a}{i}" in used:
                     out.append(f"        {a}{i + 1} = {a}[{i + 1}]")
         out += [f"        {name} = {text}" for name, text in body.assignments]
-        if f.kind == "vector":
-            out.append(f"        {f.output} = Vector{{T}}(undef, {n})")
-            for i in range(n):
+        if f.cols is None:
+            out.append(f"        {f.output} = Vector{{T}}(undef, {f.rows})")
+            for i in range(f.rows):
                 out.append(f"        {f.output}[{i + 1}] = {rets[i]}")
         else:
-            out.append(f"        {f.output} = Matrix{{T}}(undef, {n}, {n})")
-            for i in range(n):
-                for j in range(n):
-                    out.append(f"        {f.output}[{i + 1}, {j + 1}] = {rets[i * n + j]}")
+            out.append(f"        {f.output} = Matrix{{T}}(undef, {f.rows}, {f.cols})")
+            for i in range(f.rows):
+                for j in range(f.cols):
+                    out.append(f"        {f.output}[{i + 1}, {j + 1}] = {rets[i * f.cols + j]}")
         out.append("    end")
         out.append(f"    return {f.output}")
         out.append("end")
