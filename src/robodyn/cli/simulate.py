@@ -272,7 +272,7 @@ def cmd_simulate(args) -> int:
     out.mkdir(parents=True, exist_ok=True)
     written = [result.to_csv(out / "trajectory.csv")]
     if not args.no_plots:
-        written += save_plots(result, out)
+        written += save_plots(result, out, robot=robot)
     if args.animate:
         from ..sim.animate import animate
         written.append(animate(numeric.kinematics, result.t, result.q, out / "animation.gif",
