@@ -42,8 +42,9 @@ def test_simulate_computed_torque_writes_csv_and_plots(capsys, tmp_path):
     np.testing.assert_allclose(table[:, 0], np.arange(61) / 40, atol=1e-12)
     np.testing.assert_allclose(table[-1, 8:], [1.0, -0.5])
     np.testing.assert_allclose(table[:, 1:3], table[:, 8:10], atol=1e-6)      # tracked
-    for name in ("positions", "error", "torques", "energy"):
-        assert mpimg.imread(out / f"{name}.png").shape[:2] == (450, 800)
+    # one axes per joint (2 rows: 440 px tall), the energy plot 480 px (robodyn.sim.plots)
+    for name, height in (("positions", 440), ("error", 440), ("torques", 440), ("energy", 480)):
+        assert mpimg.imread(out / f"{name}.png").shape[:2] == (height, 800)
     assert "computed-torque" in stdout and "max |q_ref - q|" in stdout
     assert "wrote" in err and not (out / "animation.gif").exists()
 
