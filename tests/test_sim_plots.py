@@ -110,6 +110,15 @@ def test_gravity_points_down_the_screen_at_one_scale(robot, gravity, g, q, tmp_p
     assert abs(drawn[0]) <= 1e-9 * np.linalg.norm(drawn) and drawn[1] < 0
 
 
+def test_without_gravity_z_is_up_and_no_arrow(tmp_path):
+    sc = scene(with_gravity(RPP, "[0, 0, 0]", tmp_path), [0.5, 0.3, 0.2])
+    sc.fig.canvas.draw()
+    up = screen_matrix(sc.ax, sc.mid) @ [0, 0, 1]
+    assert abs(up[0]) <= 1e-9 * abs(up[1]) and up[1] > 0
+    assert sc.arrow is None
+    assert not any("gravity" in t.get_text() for t in sc.legend.get_texts())
+
+
 @pytest.mark.parametrize("robot, gravity, q0", [(RR, None, [0.0, 0.0]),
                                                 (RR, "[g, 0, 0]", [np.pi / 2, 0.0]),
                                                 (RPP, None, [0.3, 0.4, 0.2]),

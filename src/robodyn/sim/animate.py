@@ -31,6 +31,7 @@ Both take a Robot or a `Kinematics`. Images are 6 x 6 inches at 100 dpi
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -124,7 +125,7 @@ def choose_view(g_dir, normal=None, elev: float | None = None,
         # look along the normal, from the side where its largest component is positive
         eye = normal * np.sign(normal[np.argmax(np.abs(normal) + [0, 1e-9, 2e-9])])
         return View(eye=eye, up=_unit(up - (up @ eye) * eye), face_on=True)
-    elev = np.radians(ELEV if elev is None else elev)
+    elev = np.radians(np.clip(ELEV if elev is None else elev, -89.0, 89.0))
     azim = np.radians(AZIM if azim is None else azim)
     # horizontal directions: the base x axis (or y) flattened, and up × that
     h1 = next(_unit(e - (e @ up) * up) for e in np.eye(3) if np.linalg.norm(np.cross(e, up)) > 0.3)
@@ -133,6 +134,7 @@ def choose_view(g_dir, normal=None, elev: float | None = None,
     return View(eye=eye, up=_unit(up - (up @ eye) * eye))
 
 
+@functools.lru_cache(maxsize=None)
 def _arrow_class():
     from matplotlib.patches import FancyArrowPatch
     from mpl_toolkits.mplot3d import proj3d
@@ -227,7 +229,8 @@ class Scene:
         for sx in (-0.8, 0.8):
             for sy in (0.55, -0.55):
                 # the arrow's screen segment runs from (sx, sy + l/2) down to (sx, sy - l/2)
-                top, bottom = np.array([sx * h, sy * h + length / 2]), np.array([sx * h, sy * h - length / 2])
+                top = np.array([sx * h, sy * h + length / 2])
+                bottom = np.array([sx * h, sy * h - length / 2])
                 along = np.clip((screen[:, 1] - bottom[1]) / length, 0, 1)
                 nearest = bottom + along[:, None] * (top - bottom)
                 gap = float(np.linalg.norm(screen - nearest, axis=1).min())
