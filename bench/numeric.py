@@ -3,17 +3,22 @@
     env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE .venv/bin/python bench/numeric.py
 
 For the PUMA 560, the UR5 and the 7-joint Panda (robodyn's library files), and
-for inverse dynamics, mass matrix, Coriolis matrix, gravity and forward
-dynamics, it times
+for inverse dynamics, mass matrix, Coriolis matrix, gravity, forward
+dynamics, the derivatives of inverse and forward dynamics and the
+inertial-parameter regressor, it times
 
   robodyn   `compile_model(robot)`: one call from Python, and batches of 1,000
             and 100,000 states (one call each; the loop over states is in C,
-            on 2 OpenMP threads; also 1 thread for 100,000)
+            on 2 OpenMP threads; also 1 thread for 100,000). The derivatives
+            and the regressor live in a second library, compiled on their
+            first call: that call is made (and checked) before any timing.
   pin       Pinocchio from Python, one call per state in a loop over distinct
-            states (rnea, crba, computeCoriolisMatrix, computeGeneralizedGravity, aba)
+            states (rnea, crba, computeCoriolisMatrix, computeGeneralizedGravity,
+            aba, computeRNEADerivatives, computeABADerivatives,
+            computeJointTorqueRegressor)
   rtb       Corke's toolbox on a batch array (rne, inertia, coriolis, gravload,
             accel; friction off, motor inertia zero but for the UR5's 0.05), its
-            own model of the arm
+            own model of the arm; it has no derivatives or regressor
 
 and prints states per second and the ratios the issue sets targets for:
 batch / Pinocchio, batch / Corke, and Pinocchio's time per call / robodyn's.
@@ -44,10 +49,16 @@ sys.path.insert(0, str(ROOT / "tests"))
 import robodyn  # noqa: E402
 from robodyn.codegen import compile_model  # noqa: E402
 
-FUNCTIONS = ("inverse_dynamics", "mass_matrix", "coriolis_matrix", "gravity", "forward_dynamics")
+DERIVATIVES = ("inverse_dynamics_derivatives", "forward_dynamics_derivatives")
+FUNCTIONS = ("inverse_dynamics", "mass_matrix", "coriolis_matrix", "gravity", "forward_dynamics",
+             *DERIVATIVES, "regressor")
 SHORT = {"inverse_dynamics": "inverse dyn.", "mass_matrix": "mass matrix",
          "coriolis_matrix": "Coriolis matrix", "gravity": "gravity",
-         "forward_dynamics": "forward dyn."}
+         "forward_dynamics": "forward dyn.", "inverse_dynamics_derivatives": "inverse dyn. derivatives",
+         "forward_dynamics_derivatives": "forward dyn. derivatives", "regressor": "regressor"}
+ARGS = {"inverse_dynamics": 3, "mass_matrix": 1, "coriolis_matrix": 2, "gravity": 1,
+        "forward_dynamics": 3, "inverse_dynamics_derivatives": 3,
+        "forward_dynamics_derivatives": 3, "regressor": 3}
 ROBOTS = (("PUMA 560", "puma560", "Puma560"), ("UR5", "ur5", "UR5"), ("Panda (7)", "panda", "Panda"))
 
 
@@ -97,6 +108,12 @@ def pinocchio_loops(robot, states):
         "coriolis_matrix": lambda: [pin.computeCoriolisMatrix(model, data, a, b) for a, b in zip(q, qd)],
         "gravity": lambda: [pin.computeGeneralizedGravity(model, data, a) for a in q],
         "forward_dynamics": lambda: [pin.aba(model, data, a, b, c) for a, b, c in zip(q, qd, qdd)],
+        "inverse_dynamics_derivatives": lambda: [pin.computeRNEADerivatives(model, data, a, b, c)
+                                                 for a, b, c in zip(q, qd, qdd)],
+        "forward_dynamics_derivatives": lambda: [pin.computeABADerivatives(model, data, a, b, c)
+                                                 for a, b, c in zip(q, qd, qdd)],
+        "regressor": lambda: [pin.computeJointTorqueRegressor(model, data, a, b, c)
+                              for a, b, c in zip(q, qd, qdd)],
     }
     return model, data, calls
 
@@ -139,6 +156,40 @@ def check_against_pinocchio(num, robot, states):
     return max(float(np.abs(a - b).max() / max(np.abs(b).max(), 1e-300)) for a, b in pairs.values())
 
 
+def check_extras_against_pinocchio(num, robot, states):
+    """Largest relative difference of the derivatives against Pinocchio's (friction taken out,
+    as Pinocchio has none), of τ = Y π against inverse dynamics, and the stacked rank of the
+    regressor next to that of computeJointTorqueRegressor (link columns: 10 per link)."""
+    import pinocchio as pin
+    from test_numeric_pinocchio import PinocchioRef
+    ref = PinocchioRef(robot)
+    q, qd, qdd = (a[:50] for a in states)
+    tau_q, tau_v = num.inverse_dynamics_derivatives(q, qd, qdd)
+    tau = ref.tau(q, qd, qdd)
+    acc_q, acc_v, inverse = num.forward_dynamics_derivatives(q, qd, tau + ref.friction(qd))
+    viscous = np.diag(ref.viscous)
+    mine, theirs = [], []
+    for k in range(len(q)):
+        pin.computeRNEADerivatives(ref.model, ref.data, q[k], qd[k], qdd[k])
+        mine += [tau_q[k], tau_v[k] - viscous]
+        theirs += [ref.data.dtau_dq.copy(), ref.data.dtau_dv.copy()]
+        pin.computeABADerivatives(ref.model, ref.data, q[k], qd[k], tau[k])
+        full = np.triu(ref.data.Minv) + np.triu(ref.data.Minv, 1).T     # upper triangle filled
+        mine += [acc_q[k], acc_v[k] + inverse[k] @ viscous, inverse[k]]
+        theirs += [ref.data.ddq_dq.copy(), ref.data.ddq_dv.copy(), full]
+    derivatives = max(float(np.abs(a - b).max() / max(np.abs(b).max(), 1e-300))
+                      for a, b in zip(mine, theirs))
+    Y = num.regressor(q, qd, qdd)
+    _, pi = robot.standard_parameters()
+    torque = num.inverse_dynamics(q, qd, qdd)
+    regressor = float(np.abs(Y @ np.asarray(pi, float) - torque).max() / np.abs(torque).max())
+    links = 10 * robot.n
+    rank = np.linalg.matrix_rank(Y[:, :, :links].reshape(-1, links))
+    P = np.concatenate([pin.computeJointTorqueRegressor(ref.model, ref.data, q[k], qd[k], qdd[k])
+                        for k in range(len(q))])
+    return derivatives, regressor, (rank, np.linalg.matrix_rank(P))
+
+
 def fmt_rate(x):
     if x >= 1e6:
         return f"{x / 1e6:.2f} M"
@@ -161,6 +212,7 @@ def main(argv=None):
     rows = []
     flops_lines = []
     checks = []
+    extra_checks = []
     for label, name, corke in ROBOTS:
         robot = load_robot(name)
         n = robot.n
@@ -171,14 +223,15 @@ def main(argv=None):
         small = tuple(a[:1000].copy() for a in big)
         one = tuple(a[0].copy() for a in big)
         checks.append((label, check_against_pinocchio(num, robot, big)))
+        # first call of a derivative compiles the second library: here, before any timing
+        extra_checks.append((label, *check_extras_against_pinocchio(num, robot, big)))
         _, _, pin_calls = pinocchio_loops(robot, tuple(a[:2000] for a in big))
         rk = None if args.no_corke else corke_robot(corke, 0.05 if name == "ur5" else 0.0)
         ck = None if rk is None else corke_calls(rk, big)
         flops_lines.append((label, n, num.ops["inverse_dynamics"]["flops"]))
         for fn in FUNCTIONS:
             method = getattr(num, fn)
-            argn = {"inverse_dynamics": 3, "mass_matrix": 1, "coriolis_matrix": 2, "gravity": 1,
-                    "forward_dynamics": 3}[fn]
+            argn = ARGS[fn]
             t_one = best_time(lambda: method(*one[:argn]), args.repeat)
             num.threads = 2
             t_1k = best_time(lambda: method(*small[:argn]), args.repeat) / 1000
@@ -187,12 +240,13 @@ def main(argv=None):
             t_big1 = best_time(lambda: method(*big[:argn]), max(2, args.repeat // 2), 0.2) / args.big
             num.threads = 2
             t_pin = best_time(pin_calls[fn], args.repeat) / 2000
-            if ck is not None:
+            if ck is not None and fn in CORKE_BATCH:
                 k = CORKE_BATCH[fn]
                 t_rtb = best_time(lambda: ck[fn](k), max(2, args.repeat // 2), 0.2) / k
             else:
                 t_rtb = float("nan")
-            rows.append(dict(robot=label, fn=fn, flops=num.ops[fn]["flops"], one=t_one, b1k=t_1k,
+            ops = num.ops if fn in num.ops else num._extra.ops   # the second library's counts
+            rows.append(dict(robot=label, fn=fn, flops=ops[fn]["flops"], one=t_one, b1k=t_1k,
                              big=t_big, big1=t_big1, pin=t_pin, rtb=t_rtb))
         del pin_calls
 
@@ -202,6 +256,9 @@ def main(argv=None):
           f"{os.cpu_count()} CPUs, load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f})")
     for label, err in checks:
         print(f"# {label}: robodyn vs Pinocchio, max relative difference {err:.1e} (50 states)")
+    for label, deriv, regr, (rank, pin_rank) in extra_checks:
+        print(f"# {label}: derivatives vs Pinocchio {deriv:.1e}; tau = Y pi {regr:.1e}; "
+              f"stacked regressor rank {rank} (Pinocchio's {pin_rank})")
     head = ["robot", "function", "flops", "robodyn 1 call", "pin 1 call", "batch 1k",
             "batch 100k 1 thr", "batch 100k 2 thr", "pin loop", "rtb batch", "batch/pin",
             "batch/rtb", "1 call pin/robodyn"]
@@ -236,7 +293,7 @@ def main(argv=None):
     targets = []
     for r in rows:
         r["big"] = min(r["big"], r["big1"])
-        if r["fn"] in ("inverse_dynamics", "forward_dynamics"):
+        if r["fn"] in ("inverse_dynamics", "forward_dynamics", *DERIVATIVES):
             targets.append((f"{r['robot']} {SHORT[r['fn']]}: batch >= 10x Pinocchio",
                             r["pin"] / r["big"] >= 10))
             if r["rtb"] == r["rtb"]:
