@@ -194,6 +194,13 @@ class Robot:
         the link frame's origin) plus armature and friction where present; τ = Y π."""
         return call("robot.standard_parameters", self, values, numeric=numeric)
 
+    def base_parameters(self, values: Mapping[sp.Symbol | str, float] | None = None,
+                        exact: bool = True):
+        """The identifiable combinations π_b = K π of the standard parameters, with the base
+        regressor Y P; exact coefficients in the robot's symbols where its numbers allow
+        (see robodyn.identify.base)."""
+        return call("robot.base_parameters", self, values, exact=exact)
+
     def __str__(self) -> str:
         kinds = "".join("R" if j.type == REVOLUTE else "P" for j in self.joints)
         return f"Robot {self.name!r}: {self.n} joints ({kinds}), {self.convention} DH"
