@@ -16,6 +16,7 @@ from .codegen.compile import compile_model  # noqa: F401  (robot.compile, model.
 from .derive import DynamicModel  # robot.derive(); the name `derive` stays the subpackage
 from .robot import Robot, RobotFileError, from_dict, load_file, loads
 from .sim import simulate
+from .identify import identify  # noqa: E402  (also opens the door robot.base_parameters)
 
 __version__ = "0.1.0"
 
@@ -30,4 +31,4 @@ def load(source: str | Path) -> Robot:
 
 
 __all__ = ["load", "loads", "from_dict", "Robot", "DynamicModel", "RobotFileError",
-           "simulate", "__version__"]
+           "simulate", "identify", "__version__"]
