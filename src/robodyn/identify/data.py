@@ -11,7 +11,7 @@ filtfilt and the differences are least accurate, are cut off.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -34,6 +34,20 @@ class Motion:
     tau: np.ndarray
     cutoff: float | None = None          # Hz, when filtered
     differentiated: bool = False
+    filter: tuple | None = None          # (b, a) applied to τ: apply it to the regressor too
+    keep: slice = field(default_factory=lambda: slice(None))   # samples kept after filtering the regressor
+
+    def filtered(self, Y):
+        """Y (m, ...) of the states with the filter τ went through, ends cut off."""
+        if self.filter is None:
+            return Y[self.keep]
+        from scipy.signal import filtfilt
+        return filtfilt(*self.filter, Y, axis=0)[self.keep]
+
+    @property
+    def samples(self):
+        """(t, τ) of the samples kept."""
+        return self.t[self.keep], self.tau[self.keep]
 
 
 def read_csv(path, joint_names) -> dict:
@@ -149,9 +163,8 @@ def differentiate(t, q, tau, cutoff: float | None = None) -> Motion:
     tf = filtfilt(b, a, tau, axis=0)
     qd = np.gradient(qf, t, axis=0)
     qdd = np.gradient(qd, t, axis=0)
-    keep = slice(edge, len(t) - edge)
-    return Motion(t[keep], qf[keep], qd[keep], qdd[keep], tf[keep], cutoff=float(cutoff),
-                  differentiated=True)
+    return Motion(t, qf, qd, qdd, tf, cutoff=float(cutoff), differentiated=True,
+                  filter=(b, a), keep=slice(edge, len(t) - edge))
 
 
 __all__ = ["DataError", "Motion", "read_csv", "motion_from", "differentiate", "choose_cutoff"]

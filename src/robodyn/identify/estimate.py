@@ -59,12 +59,21 @@ class Identification:
     notes: list = field(default_factory=list)
 
     @property
+    def t(self) -> np.ndarray:
+        return self.motion.samples[0]
+
+    @property
+    def tau_measured(self) -> np.ndarray:
+        """The torques fitted (filtered alike with the regressor when differentiated)."""
+        return self.motion.samples[1]
+
+    @property
     def residual(self) -> np.ndarray:
-        return self.motion.tau - self.tau_predicted
+        return self.tau_measured - self.tau_predicted
 
     def relative_error(self) -> float:
         """|τ − τ̂| / |τ| over all samples and joints."""
-        return float(np.linalg.norm(self.residual) / np.linalg.norm(self.motion.tau))
+        return float(np.linalg.norm(self.residual) / np.linalg.norm(self.tau_measured))
 
     def rms_per_joint(self) -> np.ndarray:
         return np.sqrt(np.mean(self.residual ** 2, axis=0))
@@ -72,8 +81,8 @@ class Identification:
 
 def stacked(base: BaseParameters, numeric, motion: Motion):
     """(W_b (m·n, r), τ (m·n,)) of the samples, the joint axis fastest."""
-    Y = numeric.regressor(motion.q, motion.qd, motion.qdd)
-    return base.base_regressor(Y).reshape(-1, base.count), motion.tau.reshape(-1)
+    Y = motion.filtered(base.base_regressor(numeric.regressor(motion.q, motion.qd, motion.qdd)))
+    return Y.reshape(-1, base.count), motion.samples[1].reshape(-1)
 
 
 def least_squares(Wb, tau, n: int, weighted: bool):

@@ -37,9 +37,10 @@ def base_parameters_csv(rows) -> str:
 def report_markdown(result, source: str, joint_names) -> str:
     m = result.motion
     rms = result.rms_per_joint()
-    peak = np.abs(m.tau).max(axis=0)
+    peak = np.abs(result.tau_measured).max(axis=0)
     lines = [f"# Identification of {result.base.robot_name}", "",
-             f"- data: {source}, {len(m.t)} samples used, t = {m.t[0]:g} .. {m.t[-1]:g} s",
+             f"- data: {source}, {len(result.t)} samples used, t = {result.t[0]:g} .. "
+             f"{result.t[-1]:g} s",
              "- velocities and accelerations: " + (
                  f"zero-phase Butterworth filter at {m.cutoff:g} Hz, central differences"
                  if m.differentiated else "from the data"),
@@ -60,17 +61,16 @@ def plot_torques(result, joint_names, folder: Path) -> list[Path]:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    m = result.motion
-    n = m.tau.shape[1]
+    n = result.tau_measured.shape[1]
     paths = []
     for what, fname in (("torques", "torques.png"), ("residuals", "residuals.png")):
         fig, axes = plt.subplots(n, 1, figsize=(8, 1.6 * n + 0.8), sharex=True, squeeze=False)
         for j, ax in enumerate(axes[:, 0]):
             if what == "torques":
-                ax.plot(m.t, m.tau[:, j], lw=1.2, label="measured")
-                ax.plot(m.t, result.tau_predicted[:, j], lw=0.9, ls="--", label="predicted")
+                ax.plot(result.t, result.tau_measured[:, j], lw=1.2, label="measured")
+                ax.plot(result.t, result.tau_predicted[:, j], lw=0.9, ls="--", label="predicted")
             else:
-                ax.plot(m.t, result.residual[:, j], lw=0.8, color="tab:red")
+                ax.plot(result.t, result.residual[:, j], lw=0.8, color="tab:red")
             ax.set_ylabel(f"τ {joint_names[j]}", fontsize=8)
             ax.grid(alpha=0.3)
         axes[0, 0].set_title(f"{result.base.robot_name}: "
