@@ -105,8 +105,10 @@ def design(robot, duration: float, harmonics: int = 5, frequency: float = 0.1,
     def log_cond(Z):
         Y = numeric.regressor(*states(Z))
         W = base.base_regressor(Y).reshape(*Z.shape[:-2], m * n, base.count)
-        s = np.linalg.svd(W, compute_uv=False)
-        return np.log(s[..., 0] / np.maximum(s[..., -1], 1e-300))
+        # σ² are the eigenvalues of Wᵀ W (r x r): far cheaper than an SVD of the tall W, and
+        # exact enough for the condition numbers met here (a ratio of 1e8 in λ for 1e4 in σ)
+        lam = np.linalg.eigvalsh(np.swapaxes(W, -1, -2) @ W)
+        return 0.5 * np.log(lam[..., -1] / np.maximum(lam[..., 0], 1e-300 * lam[..., -1]))
 
     step = 1e-6
 
