@@ -96,9 +96,10 @@ def main(out: Path) -> int:
                             ("coulomb", [float(j.coulomb) for j in identified.joints], COULOMB)):
         print(f"{name}: identified {np.round(got, 3).tolist()}, true {want}")
     true_base = base.K @ truth.standard_parameters()[1]
-    rel = np.abs(result.base_values - true_base) / np.maximum(np.abs(true_base), 1e-3)
-    print(f"base parameters within 1 std: {np.mean(np.abs(result.base_values - true_base) <= result.base_std):.0%}; "
-          f"median relative error {np.median(rel):.2%}")
+    wls = robodyn.identify(nominal, out / "measured.csv", base=base, method="wls")
+    z = np.abs(wls.base_values - true_base) / wls.base_std
+    print(f"WLS base parameters within 1 / 2 standard deviations of the truth: "
+          f"{np.mean(z <= 1):.0%} / {np.mean(z <= 2):.0%}")
     print(f"written: {out}/measured.csv, {out}/identified/")
     return 0
 

@@ -219,6 +219,19 @@ def test_noisy_positions_and_torques_within_a_few_percent():
                                rtol=0.1, atol=0.05)
 
 
+def test_standard_deviations_are_calibrated_on_noisy_data():
+    """WLS on filtered noisy data: about 95 % of the true base parameters within 2 std."""
+    truth, nominal = truth_and_nominal()
+    t, q, _, _, tau = measure(truth, seed=4)
+    rng = np.random.default_rng(8)
+    q_meas = q + rng.normal(0, 1e-4, q.shape)
+    tau_meas = tau + 0.01 * np.std(tau, axis=0) * rng.normal(size=tau.shape)
+    result = identify(nominal, {"t": t, "q": q_meas, "tau": tau_meas}, method="wls")
+    z = np.abs(result.base_values - result.base.K @ truth.standard_parameters()[1]) \
+        / result.base_std
+    assert 0.8 <= np.mean(z <= 2) and np.mean(z <= 1) >= 0.4
+
+
 def test_ols_recovers_the_true_base_parameters():
     truth, nominal = truth_and_nominal()
     t, q, qd, qdd, tau = measure(truth, seed=2)

@@ -85,8 +85,13 @@ def stacked(base: BaseParameters, numeric, motion: Motion):
     return Y.reshape(-1, base.count), motion.samples[1].reshape(-1)
 
 
-def least_squares(Wb, tau, n: int, weighted: bool):
-    """(π̂_b, std, row weights) by OLS or WLS (per-joint noise levels from OLS residuals)."""
+def least_squares(Wb, tau, n: int, weighted: bool, bandwidth: float = 1.0):
+    """(π̂_b, std, row weights) by OLS or WLS (per-joint noise levels from OLS residuals).
+
+    bandwidth: the fraction of the Nyquist band the data kept (2·cutoff/rate after
+    low-pass filtering); filtered residuals are correlated over ~1/bandwidth samples, so
+    the covariance of white-noise theory is scaled up by 1/bandwidth (fewer independent
+    samples than rows)."""
     N, r = Wb.shape
     if N <= r:
         raise IdentificationError(f"{N // n} samples give {N} equations for {r} base parameters")
@@ -105,7 +110,7 @@ def least_squares(Wb, tau, n: int, weighted: bool):
     Ww = Wb * weights[:, None]
     res = (tau - Wb @ x) * weights
     s2 = float(res @ res) / (N - r)
-    cov = s2 * np.linalg.inv(Ww.T @ Ww)
+    cov = s2 * np.linalg.inv(Ww.T @ Ww) / min(max(bandwidth, 1e-6), 1.0)
     return x, np.sqrt(np.maximum(np.diag(cov), 0.0)), weights
 
 
@@ -256,7 +261,11 @@ def identify(robot, data, method: str = "feasible", cutoff: float | None = None,
     base = base or base_parameters(robot, values, exact=exact)
     numeric = RecursiveNumeric(robot, _kinematic_values(robot, values))
     Wb, tau = stacked(base, numeric, motion)
-    x, std, weights = least_squares(Wb, tau, robot.n, weighted=method in ("wls", "feasible"))
+    bandwidth = 1.0
+    if motion.differentiated:
+        bandwidth = 2 * motion.cutoff * float(np.median(np.diff(motion.t)))
+    x, std, weights = least_squares(Wb, tau, robot.n, weighted=method in ("wls", "feasible"),
+                                    bandwidth=bandwidth)
     notes, full = [], None
     if method == "feasible":
         Rw = np.linalg.qr(Wb * weights[:, None], mode="r")
