@@ -96,7 +96,7 @@ class BaseParameters:
             if self.beta_exact is not None:
                 coeffs = self.beta_exact[row]
             else:
-                coeffs = [sp.Float(float(c), 12) if c != 0 else 0 for c in self.K[row]]
+                coeffs = [_number(c) for c in self.K[row]]
             out.append(sp.Add(*[c * s for c, s in zip(coeffs, syms) if c != 0]))
         return out
 
@@ -108,6 +108,15 @@ class BaseParameters:
                          "value": None if values is None else float(values[k])})
         return {"robot": self.robot_name, "count": self.count, "standard_count":
                 len(self.standard_names), "exact": self.exact, "base_parameters": rows}
+
+
+def _number(c: float):
+    """A numeric coefficient for printing: 12 digits, exact ±1 and 0 as integers."""
+    if abs(c) < 1e-300:
+        return 0
+    if abs(abs(c) - 1) < 1e-12:
+        return sp.Integer(1 if c > 0 else -1)
+    return sp.Float(float(c), 12)
 
 
 # -- numeric structure -----------------------------------------------------------
@@ -309,9 +318,11 @@ def base_parameters(robot, values=None, exact: bool = True) -> BaseParameters:
         if exact:
             rows = rows if rows is not None else exact_rows(robot, len(independent), values)
             beta = exact_map(rows, independent, K) if rows is not None else None
-        if choice is None or (beta is not None and _denominators(beta) < choice[3]):
-            choice = (independent, K, beta, _denominators(beta) if beta is not None else 10 ** 9)
-        if beta is None or choice[3] == 0:
+        # exact: fewest coefficients dividing by a symbol; numeric: the smallest coefficients
+        score = _denominators(beta) if beta is not None else float(np.abs(K).max())
+        if choice is None or score < choice[3]:
+            choice = (independent, K, beta, score)
+        if exact and (beta is None or choice[3] == 0):
             break
     independent, K, beta, _ = choice
     if beta is not None:
