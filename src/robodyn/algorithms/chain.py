@@ -153,6 +153,7 @@ class CastChain:
         self.mass = [k(m) for m in chain.mass]
         self.h = [[k(x) for x in v] for v in chain.h]
         self.I = [mat(m) for m in chain.inertia_o]
+        self.com = [[k(x) for x in v] for v in chain.com]
         self.armature = [k(x) for x in chain.armature]
         self.viscous = [k(x) for x in chain.viscous]
         self.coulomb = [k(x) for x in chain.coulomb]

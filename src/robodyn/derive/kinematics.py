@@ -11,9 +11,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from fractions import Fraction
+
 import sympy as sp
 
-from ..robot.frames import joint_axis_frame, link_transform, tool_transform
+from ..algorithms import kinematics as fk
+from ..algorithms.chain import Chain, ScalarKind
+from ..robot.frames import link_transform, tool_transform
 from ..robot.model import REVOLUTE, Robot
 from .trigpoly import Context, TrigPoly, matmul, matrix, transpose
 
@@ -53,6 +57,26 @@ def context_for(robot: Robot) -> Context:
     return Context(angles, floats=floats, variables=variables)
 
 
+def trigpoly_kind(robot: Robot, ctx: Context) -> ScalarKind:
+    """Exact trigonometric polynomials as a scalar kind: numbers stay numbers."""
+    sincos = {i: (ctx.poly(sp.sin(qi)), ctx.poly(sp.cos(qi)))
+              for i, (qi, j) in enumerate(zip(robot.q, robot.joints)) if j.type == REVOLUTE}
+
+    def constant(e):
+        e = sp.sympify(e)
+        if e.is_Rational:
+            x = Fraction(int(e.p), int(e.q))
+            return float(x) if ctx.floats else (x.numerator if x.denominator == 1 else x)
+        if e.is_Float:
+            return float(e)
+        return ctx.poly(e)
+
+    def no_sign(x):
+        raise TypeError("friction is added to the closed form separately")
+
+    return ScalarKind("trigpoly", constant, lambda i, x: sincos[i], no_sign)
+
+
 def block(m: TMatrix, rows: slice, cols: slice) -> TMatrix:
     return [row[cols] for row in m[rows]]
 
@@ -62,15 +86,26 @@ def kinematics(robot: Robot, ctx: Context | None = None) -> Kinematics:
     n, q = robot.n, robot.q
     zero = TrigPoly(ctx)
 
-    # forward kinematics: i-1_iT and the running product 0_iT
-    local, base = [], [matrix(ctx, sp.eye(4))]
-    for joint, qi in zip(robot.joints, q):
-        t = matrix(ctx, link_transform(joint, qi, robot.convention))
-        local.append(t)
-        base.append(matmul(base[-1], t))
+    def poly(x):
+        return x if isinstance(x, TrigPoly) else ctx.poly(x)
 
-    # joint axes z^i: the z column of the frame each joint turns about or slides along
-    axes = [block(base[joint_axis_frame(robot, i)], slice(0, 3), slice(2, 3)) for i in range(n)]
+    def homogeneous(R, p):
+        return [[poly(R[r][c]) for c in range(3)] + [poly(p[r])] for r in range(3)] + \
+            [[ctx.poly(0), ctx.poly(0), ctx.poly(0), ctx.poly(1)]]
+
+    # the book's link transforms i-1_iT as printed, and 0_iT by the one forward-kinematics
+    # recursion of robodyn.algorithms on exact polynomials (a revolute joint's variable enters
+    # only through the chain's sin and cos of it)
+    local = [matrix(ctx, link_transform(joint, qi, robot.convention))
+             for joint, qi in zip(robot.joints, q)]
+    chain = Chain.from_robot(robot).cast(trigpoly_kind(robot, ctx))
+    qs = [0 if j.type == REVOLUTE else ctx.poly(v) for v, j in zip(q, robot.joints)]
+    joints = fk.joint_frames(chain, qs)
+    base = [matrix(ctx, sp.eye(4))] + [homogeneous(R, p) for R, p in fk.link_frames(chain, qs,
+                                                                                    joints)]
+
+    # joint axes z^i: the z column of the joint frame each joint turns about or slides along
+    axes = [[[poly(x)] for x in z] for z in fk.axes(joints)]
 
     com_local, com_base, inertia_base, A, B = [], [], [], [], []
     for i, joint in enumerate(robot.joints):

@@ -22,37 +22,17 @@ from fractions import Fraction
 
 import sympy as sp
 
-from ..algorithms.chain import Chain, ScalarKind
+from ..algorithms.chain import Chain
 from ..algorithms.rnea import rnea
 from ..algorithms.vec3 import cross, vadd, vsub
 from ..robot.frames import link_transform
 from ..robot.model import REVOLUTE, Robot
-from .kinematics import context_for
+from .kinematics import context_for, trigpoly_kind
 from .model import DynamicModel, finish, sympy_forms
 from .steps import Derivation, Lazy
 from .trigpoly import Context, TrigPoly, matrix, to_sympy_matrix
 
 HALF = Fraction(1, 2)
-
-
-def trigpoly_kind(robot: Robot, ctx: Context) -> ScalarKind:
-    """Exact trigonometric polynomials as a scalar kind: numbers stay numbers."""
-    sincos = {i: (ctx.poly(sp.sin(qi)), ctx.poly(sp.cos(qi)))
-              for i, (qi, j) in enumerate(zip(robot.q, robot.joints)) if j.type == REVOLUTE}
-
-    def constant(e):
-        e = sp.sympify(e)
-        if e.is_Rational:
-            x = Fraction(int(e.p), int(e.q))
-            return float(x) if ctx.floats else (x.numerator if x.denominator == 1 else x)
-        if e.is_Float:
-            return float(e)
-        return ctx.poly(e)
-
-    def no_sign(x):
-        raise TypeError("friction is added to the closed form separately")
-
-    return ScalarKind("trigpoly", constant, lambda i, x: sincos[i], no_sign)
 
 
 def _poly(ctx, x) -> TrigPoly:
@@ -146,4 +126,4 @@ def split_dynamics(ctx: Context, tau, qd, qdd):
     return D, C, G
 
 
-__all__ = ["newton_euler", "split_dynamics", "trigpoly_kind"]
+__all__ = ["newton_euler", "split_dynamics"]

@@ -2,6 +2,7 @@
 from .base import NumericDynamics, NumericError
 from .kinds import numeric_chain, parameter_table
 from .recursive import RecursiveNumeric, rnea
+from .symbolic import SymbolicNumeric  # (opens the door model.numeric)
 
-__all__ = ["NumericDynamics", "NumericError", "RecursiveNumeric", "rnea", "numeric_chain",
+__all__ = ["NumericDynamics", "NumericError", "RecursiveNumeric", "SymbolicNumeric", "rnea", "numeric_chain",
            "parameter_table"]

@@ -35,7 +35,9 @@ import numpy as np
 import sympy as sp
 
 from ..numeric.base import NumericError
-from ..numeric.symbolic import parameter_table
+from ..algorithms import kinematics as fk
+from ..numeric.kinds import numeric_chain, parameter_table
+from ..numeric.recursive import as_scalars
 from ..robot.frames import split_transform, tool_transform
 from ..robot.model import REVOLUTE
 
@@ -133,6 +135,7 @@ class Kinematics:
         # COM in the joint frame J_i (link i is rigid in J_i): after_i Δh_i
         self.com_joint = (np.einsum("nij,nj->ni", self.after[:, :3, :3], self.com_local)
                           + self.after[:, :3, 3])
+        self.chain = numeric_chain(robot, values)
         self._lower = np.tril(np.ones((n, n), dtype=bool))          # k <= i
         self._strict = np.tril(np.ones((n, n), dtype=bool), -1)     # k < i
 
@@ -150,24 +153,14 @@ class Kinematics:
         q = self._q(q)
         batch = q.shape[:-1]
         n = self.n
-        # motion_i(q_i) for all joints at once, then before_i * motion_i
-        M = np.zeros(batch + (n, 4, 4))
-        c, s = np.cos(q), np.sin(q)
-        rev = self.revolute
-        M[..., 0, 0] = np.where(rev, c, 1.0)
-        M[..., 1, 1] = M[..., 0, 0]
-        M[..., 0, 1] = np.where(rev, -s, 0.0)
-        M[..., 1, 0] = np.where(rev, s, 0.0)
-        M[..., 2, 2] = 1.0
-        M[..., 3, 3] = 1.0
-        M[..., 2, 3] = np.where(rev, 0.0, q)
-        XM = self.X @ M
-        Jf = np.empty(batch + (n, 4, 4))
-        T = XM[..., 0, :, :]
-        Jf[..., 0, :, :] = T
-        for i in range(1, n):
-            T = T @ XM[..., i, :, :]
-            Jf[..., i, :, :] = T
+        # the joint frames by the one forward-kinematics recursion (robodyn.algorithms)
+        Jf = np.zeros(batch + (n, 4, 4))
+        for i, (R, p) in enumerate(fk.joint_frames(self.chain, as_scalars(q))):
+            for r in range(3):
+                for c in range(3):
+                    Jf[..., i, r, c] = R[r][c]
+                Jf[..., i, r, 3] = p[r]
+        Jf[..., 3, 3] = 1.0
         frames = np.empty(batch + (n + 1, 4, 4))
         frames[..., 0, :, :] = np.eye(4)
         frames[..., 1:, :, :] = Jf if self._after_identity else Jf @ self.after
