@@ -14,6 +14,7 @@ from pathlib import Path
 from . import numeric  # noqa: F401  (opens the doors robot.numeric, model.numeric)
 from .numeric import casadi_backend, jax_backend  # noqa: F401  (robot.casadi, robot.jax)
 from .codegen.compile import compile_model  # noqa: F401  (robot.compile, model.compile)
+from . import report  # noqa: F401  (model.text, model.latex: how a DynamicModel prints)
 from .derive import DynamicModel  # robot.derive(); the name `derive` stays the subpackage
 from .robot import Robot, RobotFileError, from_dict, load_file, loads
 from .sim import simulate

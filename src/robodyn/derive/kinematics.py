@@ -71,10 +71,11 @@ def trigpoly_kind(robot: Robot, ctx: Context) -> ScalarKind:
             return float(e)
         return ctx.poly(e)
 
-    def no_sign(x):
-        raise TypeError("friction is added to the closed form separately")
+    def sign(x):
+        """sign(q̇_i) of a velocity generator, kept as a symbol of its own."""
+        return ctx.poly(sp.sign(x.to_sympy() if isinstance(x, TrigPoly) else x))
 
-    return ScalarKind("trigpoly", constant, lambda i, x: sincos[i], no_sign)
+    return ScalarKind("trigpoly", constant, lambda i, x: sincos[i], sign)
 
 
 def block(m: TMatrix, rows: slice, cols: slice) -> TMatrix:

@@ -117,6 +117,12 @@ class DynamicModel:
         return DynamicModel(self.robot, self.method, sub(self.D), sub(self.C), sub(self.N),
                             sub(self.G), sub(self.b), self.derivation)
 
+    @property
+    def regressor(self) -> sp.ImmutableMatrix:
+        """Y(q, q̇, q̈) with τ = Y π exactly, π = robot.standard_parameters(numeric=False)."""
+        from .regressor import symbolic_regressor
+        return symbolic_regressor(self.robot)[2]
+
     def kinetic_energy(self) -> sp.Expr:
         qd = sp.Matrix(self.qd)
         return (qd.T * self.D * qd)[0] / 2
@@ -141,12 +147,10 @@ class DynamicModel:
 
     # -- printing ----------------------------------------------------------
     def __str__(self) -> str:
-        from ..report.terminal import model_text
-        return model_text(self)
+        return call("model.text", self)
 
     def __repr__(self) -> str:
         return f"<DynamicModel of {self.robot.name!r} by {self.method}, {self.n} joints>"
 
     def _repr_latex_(self) -> str:
-        from ..report.notation import model_latex
-        return "$\\displaystyle " + model_latex(self) + "$"
+        return "$\\displaystyle " + call("model.latex", self) + "$"

@@ -170,8 +170,12 @@ def _mono_mul(a: tuple, b: tuple) -> tuple:
     return tuple(sorted((k, p) for k, p in d.items() if p))
 
 
+_OPERANDS = (int, float, Fraction, sp.Basic)      # and TrigPoly, added below
+
+
 class TrigPoly:
     __slots__ = ("ctx", "terms")
+    __array_ufunc__ = None
 
     def __init__(self, ctx: Context, terms: dict | None = None):
         self.ctx = ctx
@@ -189,6 +193,8 @@ class TrigPoly:
         return self
 
     def __add__(self, other):
+        if not isinstance(other, _OPERANDS):
+            return NotImplemented          # a Dual or LinearForm of polynomials does the work
         if not isinstance(other, TrigPoly):
             other = self.ctx.poly(other)
         return TrigPoly(self.ctx, dict(self.terms))._add_in_place(other)
@@ -196,17 +202,23 @@ class TrigPoly:
     __radd__ = __add__
 
     def __sub__(self, other):
+        if not isinstance(other, _OPERANDS):
+            return NotImplemented
         if not isinstance(other, TrigPoly):
             other = self.ctx.poly(other)
         return TrigPoly(self.ctx, dict(self.terms))._add_in_place(other, -1)
 
     def __rsub__(self, other):
+        if not isinstance(other, _OPERANDS):
+            return NotImplemented
         return (-self) + other
 
     def __neg__(self):
         return TrigPoly(self.ctx, {k: -c for k, c in self.terms.items()})
 
     def __mul__(self, other):
+        if not isinstance(other, _OPERANDS):
+            return NotImplemented
         if isinstance(other, Fraction) and self.ctx.floats:
             other = float(other)
         if isinstance(other, (int, float, Fraction)):
@@ -341,6 +353,9 @@ class TrigPoly:
             mono = _mono_text(names, gm)
             parts.append(body if mono == "1" else f"{mono}*({body})")
         return _join(parts)
+
+
+_OPERANDS = _OPERANDS + (TrigPoly,)
 
 
 def _gen_names(ctx: Context) -> list[str]:
