@@ -51,4 +51,5 @@ COMMAND_MODULES = [
     "robodyn.cli.simulate",
     "robodyn.cli.codegen",
     "robodyn.cli.urdf",
+    "robodyn.cli.check",
 ]

@@ -14,9 +14,11 @@ def expr_text(e) -> str:
 LARGE_MODEL_TERMS = 1500
 
 
-def model_to_json(model) -> dict:
-    out = _model_to_json(model)
-    return _rename_keywords(out, model)
+def model_to_json(model, lang: str | None = None) -> dict:
+    """The JSON object; `lang` ("tr", "en") picks the robot's name where the file gives both."""
+    out = _rename_keywords(_model_to_json(model), model)
+    out["robot"] = model.robot.display_name(lang)
+    return out
 
 
 def _rename_keywords(out: dict, model) -> dict:

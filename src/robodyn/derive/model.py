@@ -136,9 +136,15 @@ class DynamicModel:
         from ..codegen import compile_model
         return compile_model(self, values, **options)
 
-    def to_json(self) -> dict:
+    def to_json(self, lang: str | None = None) -> dict:
         from .export import model_to_json
-        return model_to_json(self)
+        return model_to_json(self, lang)
+
+    def check(self, answers, lang: str = "en", shorthand: bool | None = None):
+        """Check a student's answers (a mapping, YAML text or a path) against this model:
+        a CheckResult with each entry right or wrong, the expected form and a diagnosis."""
+        from ..check import check
+        return check(self, answers, lang=lang, shorthand=shorthand)
 
     # -- printing ----------------------------------------------------------
     def __str__(self) -> str:

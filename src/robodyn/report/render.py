@@ -550,7 +550,7 @@ def _robot_section(ctx) -> list[Block]:
     out: list[Block] = [Heading(2, L.SECTIONS["robot"])]
     kinds = "".join("R" if j.type == "revolute" else "P" for j in robot.joints)
     conv = ctx.word("convention_" + robot.convention)
-    out.append(Para(ctx.word("summary_line", name=_safe(robot.name), n=robot.n, kinds=kinds,
+    out.append(Para(ctx.word("summary_line", name=_safe(robot.display_name(L.CODE)), n=robot.n, kinds=kinds,
                              convention=conv)))
     modified = robot.convention == "modified"
     if modified:
@@ -613,7 +613,7 @@ def blocks(model, lang: str = "en") -> list[Block]:
     method = getattr(model, "method", None) or getattr(derivation, "method", "")
     ctx = Context(model, derivation, robot, L, method)
 
-    out: list[Block] = [Heading(1, ctx.fmt(L.TITLE, robot=_safe(robot.name))),
+    out: list[Block] = [Heading(1, ctx.fmt(L.TITLE, robot=_safe(robot.display_name(lang)))),
                         Para(ctx.fmt(L.SUBTITLE, method=L.METHODS.get(method, method)),
                              style="subtitle"),
                         Para(ctx.intro())]

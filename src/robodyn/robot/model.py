@@ -69,6 +69,11 @@ class Robot:
     source: str = "<memory>"
     symbols: Mapping[str, sp.Symbol] = field(default_factory=dict)
     validate: Mapping[str, bool] = field(default_factory=dict)   # checks switched off by the file
+    names: Mapping[str, str] = field(default_factory=dict)       # the name by language: {"tr": ..}
+
+    def display_name(self, lang: str | None = None) -> str:
+        """The robot's name in `lang` ("tr", "en") when the file gives one, else `name`."""
+        return self.names.get(lang, self.name) if lang else self.name
 
     # -- variables ---------------------------------------------------------
     @property

@@ -14,6 +14,7 @@ from .model import CONVENTIONS, JOINT_TYPES, Joint, Link, Robot, Tool, joint_sym
 TOP_KEYS = {"name", "convention", "gravity", "joints", "tool", "values", "source", "description",
             "validate"}
 VALIDATE_KEYS = {"triangle_inequality"}
+NAME_LANGUAGES = ("en", "tr")
 JOINT_KEYS = {"name", "type", "alpha", "a", "d", "theta", "offset", "link", "friction", "armature"}
 LINK_KEYS = {"mass", "com", "inertia"}
 FRICTION_KEYS = {"viscous", "coulomb"}
@@ -116,11 +117,10 @@ class _Parser:
         joints = tuple(self.joint(k, names[k], jd) for k, jd in enumerate(joints_data))
         tool = self.tool(data["tool"]) if data.get("tool") is not None else None
         values = self.values(data.get("values") or {}, names)
-        name = data.get("name", Path(self.source).stem)
-        if not isinstance(name, str):
-            self.fail("name", f"expected text, got {_kind(name)}")
+        name, by_language = self.name(data.get("name", Path(self.source).stem))
         robot = Robot(name=name, convention=convention, gravity=gravity, joints=joints,
-                      tool=tool, values=values, source=self.source, symbols=dict(self.symbols))
+                      tool=tool, values=values, source=self.source, symbols=dict(self.symbols),
+                      names=by_language)
         self.check_constant(robot)
         self.check_reserved(robot)
         checks = self.keys("validate", data.get("validate") or {}, VALIDATE_KEYS,
@@ -131,6 +131,19 @@ class _Parser:
         robot = dataclasses.replace(robot, validate=dict(checks))
         self.check_physical(robot)
         return robot
+
+    def name(self, value: Any) -> tuple[str, dict[str, str]]:
+        """`name: text` or `name: {tr: "Örnek 1.5.1", en: "Example 1.5.1"}` (English first)."""
+        if isinstance(value, str):
+            return value, {}
+        if not isinstance(value, dict) or not value:
+            self.fail("name", f"expected text or a mapping {{tr: ..., en: ...}}, got {_kind(value)}")
+        for lang, text in value.items():
+            if lang not in NAME_LANGUAGES:
+                self.fail(f"name: key {lang!r}", f"unknown language (use {', '.join(NAME_LANGUAGES)})")
+            if not isinstance(text, str) or not text.strip():
+                self.fail(f"name: key {lang!r}", f"expected text, got {_kind(text)}")
+        return value.get("en") or next(iter(value.values())), dict(value)
 
     def joint(self, k: int, name: str, jd: dict) -> Joint:
         entry = f"joint {k + 1} ({name})"

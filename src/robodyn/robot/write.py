@@ -128,7 +128,11 @@ def robot_to_yaml(robot: Robot, header: str | None = None) -> str:
     lines: list[str] = []
     if header:
         lines += [f"# {line}".rstrip() for line in header.splitlines()]
-    lines.append(f"name: {_text(robot.name)}")
+    if robot.names:
+        lines.append("name: {" + ", ".join(f"{lang}: {_text(text)}"
+                                          for lang, text in robot.names.items()) + "}")
+    else:
+        lines.append(f"name: {_text(robot.name)}")
     lines.append(f"convention: {robot.convention}")
     if breaks_triangle_inequality(robot):
         lines.append("validate: {triangle_inequality: false}")
