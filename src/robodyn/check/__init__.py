@@ -157,7 +157,7 @@ def _check_matrix(alg, expected, entry, want) -> EntryResult:
 
 
 def _matrix_hint(alg, expected, entry, given, want, wrong) -> Hint:
-    if all(alg.equal(given[rc], -want[rc]) for rc in wrong):
+    if all(alg.equal(given[k], -want[k]) for k in range(len(want))):     # the whole matrix
         return Hint("potential_energy_sign" if entry.quantity == "G" else "sign")
     if want.shape[0] == want.shape[1] and want != want.T and \
             all(alg.equal(given[r, c], want[c, r]) for r in range(want.shape[0])
