@@ -52,4 +52,5 @@ COMMAND_MODULES = [
     "robodyn.cli.codegen",
     "robodyn.cli.urdf",
     "robodyn.cli.check",
+    "robodyn.cli.serve",
 ]
