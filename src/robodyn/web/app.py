@@ -47,8 +47,14 @@ SECURITY_HEADERS = {
     "Referrer-Policy": "no-referrer",
 }
 
+# the fork server imports these once; each job is a fork of it, ready at once
+PRELOAD = ["robodyn.web.jobs", "robodyn.cli", "robodyn.cli.derive", "robodyn.cli.check",
+           "robodyn.cli.evaluate", "robodyn.cli.simulate", "robodyn.derive.lagrange",
+           "robodyn.check", "robodyn.report.render", "robodyn.numeric.symbolic",
+           "robodyn.sim.animate", "robodyn.sim.plots", "matplotlib.figure",
+           "matplotlib.backends.backend_agg", "mpl_toolkits.mplot3d"]
 _context = multiprocessing.get_context("forkserver")
-_context.set_forkserver_preload(["robodyn.web.jobs"])
+_context.set_forkserver_preload(PRELOAD)
 
 
 class Runner:
