@@ -34,3 +34,15 @@ def test_both_names_kept_and_chosen_by_language():
 def test_bad_names_are_named(name, message):
     with pytest.raises(robodyn.RobotFileError, match=message):
         robodyn.loads(ARM.replace('{tr: "Örnek 1.5.1", en: "Example 1.5.1"}', name))
+
+
+def test_derive_json_in_turkish(tmp_path):
+    import json
+    import subprocess
+    import sys
+    path = tmp_path / "arm.yaml"
+    path.write_text(ARM, encoding="utf-8")
+    run = lambda *a: subprocess.run([sys.executable, "-m", "robodyn.cli", "derive", str(path),  # noqa: E731
+                                     "--json", *a], capture_output=True, text=True, timeout=120)
+    assert json.loads(run("--lang", "tr").stdout)["robot"] == "Örnek 1.5.1"
+    assert json.loads(run().stdout)["robot"] == "Example 1.5.1"

@@ -16,6 +16,8 @@ def register(sub) -> None:
                    help="auto (default): Lagrange-Euler up to 3 joints, Newton-Euler beyond, "
                         "kept as subexpressions (recursive) when full expansion is too large")
     d.add_argument("--json", action="store_true", help="print one JSON object (shared/spec/cli.md)")
+    d.add_argument("--lang", choices=["en", "tr"],
+                   help="the robot's name in this language where the file gives one per language")
     d.add_argument("--numeric", action="store_true", help="substitute the file's values first")
     d.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                    help="override a value (with --numeric)")
@@ -48,7 +50,7 @@ def cmd_derive(args) -> int:
                   file=sys.stderr)
     model = derive_model(robot, args.method)
     if args.json:
-        print(json.dumps(model.to_json(), indent=2, ensure_ascii=False))
+        print(json.dumps(model.to_json(args.lang), indent=2, ensure_ascii=False))
     else:
         print(model)
     return 0

@@ -150,6 +150,8 @@ def create_app(time_limit: float = TIME_LIMIT, max_body: int = MAX_BODY,
         p = request.query_params
         robot, _ = await robot_and_answers(request)
         argv = ["derive", "{robot}", "--json", "--method", opt.choice(p, "method", METHODS, "auto")]
+        if "lang" in p:
+            argv += ["--lang", opt.choice(p, "lang", LANGS, "en")]
         if opt.flag(p, "numeric"):
             argv.append("--numeric")
         result = await job(argv + opt.sets(p), robot)

@@ -1,7 +1,7 @@
 # Textbook example 1.5.2: RPP cylindrical robot, centres of mass at the link
 # middles, principal inertia tensors. Frames exactly as the book's eq. 1.5.20:
 # 1_2T = Tz(d2), 2_3T = Rx(90°) Tx(l1) Tz(d3).
-name: RPP cylindrical robot (textbook example 1.5.2)
+name: {en: "RPP cylindrical robot (textbook example 1.5.2)", tr: "RPP silindirik robot (kitabın örneği 1.5.2)"}
 convention: modified
 gravity: [0, 0, -g]
 joints:

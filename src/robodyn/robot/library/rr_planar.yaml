@@ -1,6 +1,6 @@
 # Textbook example 1.5.1 (Bingül & Küçük, Robot Dinamiği): two-link planar arm,
 # point masses at the link ends, zero inertia tensors, gravity along -y of frame 0.
-name: RR planar arm (textbook example 1.5.1)
+name: {en: "RR planar arm (textbook example 1.5.1)", tr: "RR düzlemsel kol (kitabın örneği 1.5.1)"}
 convention: modified
 gravity: [0, -g, 0]
 joints:

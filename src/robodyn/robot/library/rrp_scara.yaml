@@ -4,7 +4,7 @@
 # Links are uniform bars (COM at the middle, I = m L^2 / 12 about the bar's
 # transverse axes); the quill is a slender rod. Values are those of a
 # mid-size SCARA (reach 0.6 m, about 20 kg arm), e.g. the class of Epson G6 / Yamaha YK600.
-name: RRP SCARA arm
+name: {en: "RRP SCARA arm", tr: "RRP SCARA kolu"}
 convention: modified
 gravity: [0, 0, -g]
 joints:
