@@ -16,6 +16,7 @@ from itertools import permutations
 import sympy as sp
 
 from ..derive.export import expr_text
+from ..registry import provides
 from .answers import AnswerError, Entry, is_scalar, parse_answers
 from .diagnose import Algebra, Hint, diagnose
 from .expected import Expected
@@ -115,6 +116,7 @@ def _flat(value) -> str:
     return t
 
 
+@provides("model.check")
 def check(model, answers, lang: str = "en", shorthand: bool | None = None,
           source: str | None = None) -> CheckResult:
     """Check `answers` (mapping, YAML text or path) against `model` (a DynamicModel).

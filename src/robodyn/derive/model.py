@@ -142,8 +142,7 @@ class DynamicModel:
     def check(self, answers, lang: str = "en", shorthand: bool | None = None):
         """Check a student's answers (a mapping, YAML text or a path) against this model:
         a CheckResult with each entry right or wrong, the expected form and a diagnosis."""
-        from ..check import check
-        return check(self, answers, lang=lang, shorthand=shorthand)
+        return call("model.check", self, answers, lang=lang, shorthand=shorthand)
 
     # -- printing ----------------------------------------------------------
     def __str__(self) -> str:
