@@ -162,7 +162,7 @@ def _browser():
     options.binary_location = shutil.which("chromium")
     for arg in ("--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
                 "--disable-component-update", "--disable-sync", "--no-first-run",
-                "--window-size=1400,1100"):
+                "--window-size=1400,1400"):
         options.add_argument(arg)
     import tempfile
     options.add_argument(f"--user-data-dir={tempfile.mkdtemp(prefix='robodyn-chromium-')}")
@@ -209,6 +209,10 @@ def test_in_a_real_browser(server):
         wait.until(lambda d: d.find_elements(By.CSS_SELECTOR, "#eval-result table"))
 
         SCREENSHOT.parent.mkdir(parents=True, exist_ok=True)
+        driver.switch_to.frame(driver.find_element(By.ID, "derivation"))   # show formulas
+        driver.execute_script("""for (const h of document.querySelectorAll('h2'))
+            if (h.textContent.includes('Kütle matrisi')) { window.scrollTo(0, h.offsetTop); break; }""")
+        driver.switch_to.default_content()
         driver.execute_script("window.scrollTo(0, 0)")
         driver.save_screenshot(str(SCREENSHOT))
         errors = [e for e in driver.get_log("browser") if e["level"] == "SEVERE"]

@@ -119,13 +119,6 @@ async function picture(robot) {
   }
 }
 
-function fitFrame() {
-  const frame = $("derivation");
-  try {
-    frame.style.height = (frame.contentDocument.documentElement.scrollHeight + 20) + "px";
-  } catch (e) { /* not loaded */ }
-}
-
 async function evaluate() {
   busy(true);
   const box = $("eval-result");
@@ -248,7 +241,6 @@ document.addEventListener("DOMContentLoaded", () => {
   $("evaluate").addEventListener("click", evaluate);
   $("simulate").addEventListener("click", simulate);
   $("check").addEventListener("click", check);
-  $("derivation").addEventListener("load", fitFrame);
   for (const b of document.querySelectorAll("button.download")) {
     b.addEventListener("click", () => download(b));
   }
