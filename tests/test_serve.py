@@ -219,3 +219,31 @@ def test_in_a_real_browser(server):
         assert errors == []
     finally:
         driver.quit()
+
+
+@pytest.mark.slow
+def test_report_picture_simulation_and_code_downloads(server):
+    import base64
+    import io
+    import zipfile
+    robot = EXAMPLE.read_text(encoding="utf-8")
+    html = _post(server, "/api/report", robot, {"lang": "tr", "format": "html"})
+    assert html.status_code == 200 and html.headers["content-type"].startswith("text/html")
+    assert "<math" in html.text and "Kütle matrisi" in html.text
+    md = _post(server, "/api/report", robot, {"format": "md", "download": "1"})
+    assert 'filename="report.md"' in md.headers["content-disposition"]
+    png = _post(server, "/api/picture", robot, {"q": "0.3 -0.5"})
+    assert png.status_code == 200 and png.content.startswith(b"\x89PNG")
+    sim = _post(server, "/api/simulate", robot, {"duration": "0.5", "controller": "pd-gravity",
+                                                 "target": "0.5 -0.2", "trajectory": "quintic",
+                                                 "animate": "1", "frames": "4"})
+    assert sim.status_code == 200, sim.text
+    files = sim.json()["files"]
+    assert {"trajectory.csv", "positions.png", "animation.gif"} <= set(files)
+    gif = base64.b64decode(files["animation.gif"].split(",", 1)[1])
+    assert gif.startswith(b"GIF8")
+    code = _post(server, "/api/codegen", robot, {"lang": "python"})
+    assert code.status_code == 200
+    names = zipfile.ZipFile(io.BytesIO(code.content)).namelist()
+    assert any(name.endswith(".py") for name in names)
+    assert _post(server, "/api/simulate", robot, {"duration": "1000"}).status_code == 400
