@@ -202,6 +202,8 @@ def _terms(alg, g: TrigPoly, e: TrigPoly) -> Hint | None:
     d = g - e
     if len(d.terms) > MAX_LISTED_TERMS:
         return None
+    if g.terms and e.terms and not set(g.terms) & set(e.terms):
+        return None              # nothing in common: a list of every term would say nothing
     missing, extra, weighted = TrigPoly(alg.ctx), TrigPoly(alg.ctx), []
     for key, c in d.terms.items():
         if key in e.terms and key not in g.terms:
