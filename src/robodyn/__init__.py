@@ -13,6 +13,7 @@ from pathlib import Path
 
 from . import numeric  # noqa: F401  (opens the doors robot.numeric, model.numeric)
 from . import check  # noqa: F401  (model.check)
+from .numeric import casadi_backend, jax_backend  # noqa: F401  (robot.casadi, robot.jax)
 from .codegen.compile import compile_model  # noqa: F401  (robot.compile, model.compile)
 from .derive import DynamicModel  # robot.derive(); the name `derive` stays the subpackage
 from .robot import Robot, RobotFileError, from_dict, load_file, loads
