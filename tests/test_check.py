@@ -278,3 +278,21 @@ def test_cli_exit_status_and_json(tmp_path):
     assert done.returncode == 2 and "Traceback" not in done.stderr
     assert done.stderr.startswith("robodyn: error: ") and "D11" in done.stderr
     assert len(done.stderr.strip().splitlines()) == 1
+
+
+def test_transforms_inertia_and_a_three_vector_h(rpp):
+    # example 1.5.2's frames: 1_2T = Tz(d2), 2_3T = Rx(90°) Tx(l1) Tz(d3) (eq. 1.5.20);
+    # I_1 = R I_m1 Rᵀ with R = Rz(θ1) (eq. 1.5.23); h_3 = 0_3T Δh_3, Δh_3 = [0, 0, −l3/2]
+    answers = {
+        "shorthand": True,
+        "T1_2": [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, "d2"], [0, 0, 0, 1]],
+        "T2_3": [[1, 0, 0, "l1"], [0, 0, -1, "-d3"], [0, 1, 0, 0], [0, 0, 0, 1]],
+        "T0_1": [["c1", "-s1", 0, 0], ["s1", "c1", 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]],
+        "I1": [["Ixx1*c1**2 + Iyy1*s1**2", "(Ixx1 - Iyy1)*s1*c1", 0],
+               ["(Ixx1 - Iyy1)*s1*c1", "Ixx1*s1**2 + Iyy1*c1**2", 0], [0, 0, "Izz1"]],
+        "h3": ["l1*c1 + (d3 - l3/2)*s1", "l1*s1 - (d3 - l3/2)*c1", "d2"],
+    }
+    result = rpp.check(answers)
+    assert result.all_right, result.text()
+    with pytest.raises(AnswerError, match="T1_3 is not a link transform"):
+        rpp.check({"T1_3": [[0] * 4] * 4})

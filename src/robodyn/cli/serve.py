@@ -32,5 +32,9 @@ def cmd_serve(args) -> int:
         print(f"robodyn: note: serving on {args.host}: other computers can reach the "
               "workbench", file=sys.stderr)
     app = create_app(args.time_limit, args.max_body, args.jobs)
+    from multiprocessing import forkserver
+    forkserver.ensure_running()             # the job server imports robodyn now, not on a request
+    shown = f"[{args.host}]" if ":" in args.host else args.host
+    print(f"robodyn workbench: http://{shown}:{args.port}/  (Ctrl-C stops it)", file=sys.stderr)
     uvicorn.run(app, host=args.host, port=args.port, log_level="warning")
     return 0
