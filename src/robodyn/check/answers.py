@@ -23,7 +23,7 @@ MAX_TEXT = 1_000_000           # characters of an answers file
 MAX_ENTRIES = 1000
 MAX_EXPRESSION = 20_000        # characters of one value
 MAX_TERMS = 200_000            # an upper bound of the expanded size of one value
-OPTION_KEYS = {"shorthand", "robot", "method"}
+OPTION_KEYS = {"shorthand", "robot"}       # robot: a note of which arm, not checked
 
 
 class AnswerError(ValueError):

@@ -550,7 +550,8 @@ def _robot_section(ctx) -> list[Block]:
     out: list[Block] = [Heading(2, L.SECTIONS["robot"])]
     kinds = "".join("R" if j.type == "revolute" else "P" for j in robot.joints)
     conv = ctx.word("convention_" + robot.convention)
-    out.append(Para(ctx.word("summary_line", name=_safe(robot.display_name(L.CODE)), n=robot.n, kinds=kinds,
+    name = _safe(robot.display_name(L.CODE))           # the file may name it per language
+    out.append(Para(ctx.word("summary_line", name=name, n=robot.n, kinds=kinds,
                              convention=conv)))
     modified = robot.convention == "modified"
     if modified:
