@@ -222,6 +222,9 @@ def test_bad_answers_name_the_key(rr):
         "range": ({"D13": "0"}, "key 'D13': index 3 is outside 1..2"),
         "shape": ({"A2": [[0, 0]]}, "A2: expected 3 rows of 2 values"),
         "no shorthand": ({"D12": "m2*(l2**2 + l1*l2*c2)"}, "add 'shorthand: true'"),
+        "dot": ({"C2": "m2*l1*l2*sin(theta2)*theta1_dot**2"},
+                "unknown name 'theta1_dot': not a joint variable or parameter of "
+                "RR planar arm (textbook example 1.5.1) (derivatives are written theta1_d"),
     }
     for name, (answers, message) in cases.items():
         with pytest.raises(AnswerError, match=None) as info:

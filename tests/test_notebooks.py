@@ -23,18 +23,29 @@ def test_the_notebooks_are_there_and_committed_without_outputs():
 
 @pytest.mark.slow
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
-def test_notebook_runs(path, tmp_path):
+def test_notebook_runs(path, tmp_path, monkeypatch):
+    import json
+    import sys
     import nbformat
-    from jupyter_client.kernelspec import NATIVE_KERNEL_NAME
     from nbclient import NotebookClient
-    book = nbformat.read(path, as_version=4)
-    # the kernel is this interpreter, with this worktree's robodyn first on the path
+    # a kernel spec of exactly this interpreter (a python3 spec installed elsewhere would win
+    # over ipykernel's native one), with this worktree's robodyn first on the path
+    spec = tmp_path / "jupyter" / "kernels" / "robodyn-test"
+    spec.mkdir(parents=True)
+    (spec / "kernel.json").write_text(json.dumps({
+        "argv": [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"],
+        "display_name": "robodyn test", "language": "python"}))
+    monkeypatch.setenv("JUPYTER_PATH", str(tmp_path / "jupyter"))
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join([str(ROOT / "src"), env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
     env["MPLBACKEND"] = "agg"
-    client = NotebookClient(book, timeout=600, kernel_name=NATIVE_KERNEL_NAME,
+    book = nbformat.read(path, as_version=4)
+    book.cells.insert(0, nbformat.v4.new_code_cell(
+        "import robodyn\n"
+        f"assert robodyn.__file__.startswith({str(ROOT / 'src')!r}), robodyn.__file__"))
+    client = NotebookClient(book, timeout=600, kernel_name="robodyn-test",
                             resources={"metadata": {"path": str(tmp_path)}})
-    client.execute(env=env)        # the native kernel runs sys.executable; an error fails here
+    client.execute(env=env)        # a failing cell (the notebooks assert their results) fails here
     shown = set()
     for cell in book.cells:
         for out in cell.get("outputs", []):

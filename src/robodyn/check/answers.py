@@ -196,8 +196,7 @@ class _Reader:
                 continue
             short = self.abbreviation(key, s.name) if self.shorthand else None
             if short is None:
-                hint = "" if self.shorthand or not _SHORT.fullmatch(s.name) else \
-                    " (the book's shorthand? add 'shorthand: true')"
+                hint = self.name_hint(s.name)
                 raise AnswerError(f"{key}: unknown name {s.name!r}: not a joint variable or "
                                   f"parameter of {self.robot.name}{hint}")
             table[s] = short
@@ -214,6 +213,16 @@ class _Reader:
         if bound > MAX_TERMS:
             raise AnswerError(f"{key}: expands to more than {MAX_TERMS} terms")
         return expr
+
+    def name_hint(self, name: str) -> str:
+        """A likely meaning of an unknown name, as a note for the message."""
+        if not self.shorthand and _SHORT.fullmatch(name):
+            return " (the book's shorthand? add 'shorthand: true')"
+        m = re.fullmatch(r"(.+?)_?(dot|ddot|d|dd)", name)
+        if m and m.group(1) in {q.name for q in self.robot.q}:
+            base = m.group(1)
+            return f" (derivatives are written {base}_d and {base}_dd)"
+        return ""
 
     def abbreviation(self, key: str, name: str):
         m = _SHORT.fullmatch(name)
