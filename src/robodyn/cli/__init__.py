@@ -51,4 +51,6 @@ COMMAND_MODULES = [
     "robodyn.cli.simulate",
     "robodyn.cli.codegen",
     "robodyn.cli.urdf",
+    "robodyn.cli.check",
+    "robodyn.cli.serve",
 ]
