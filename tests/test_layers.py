@@ -1,13 +1,14 @@
 """Imports point down the layers only: robot <- algorithms <- derive <- numeric <- codegen <-
-sim / report / identify / check / web <- cli. Every import statement counts, also those inside
-functions (a lazy import still runs against the layers)."""
+sim / report <- identify / check <- cli <- web (the web front end runs the command line).
+Every import statement counts, also those inside functions (a lazy import still runs
+against the layers)."""
 import ast
 from pathlib import Path
 
 SRC = Path(__file__).resolve().parent.parent / "src" / "robodyn"
 # a package may import its own layer and the layers below it
 LAYERS = {"registry": 0, "robot": 1, "algorithms": 2, "derive": 3, "numeric": 4, "codegen": 5,
-          "sim": 6, "report": 6, "identify": 7, "check": 7, "web": 8, "cli": 9}
+          "sim": 6, "report": 6, "identify": 7, "check": 7, "cli": 8, "web": 9}
 
 
 def _package(path: Path) -> str:

@@ -44,7 +44,8 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-# each command module has register(subparsers); its commands raise UserError for bad input
+# each command module has register(subparsers); its commands raise UserError for bad input.
+# The web front end, a layer above the command line, contributes its `serve` command by name.
 COMMAND_MODULES = [
     "robodyn.cli.derive",
     "robodyn.cli.evaluate",
@@ -52,5 +53,5 @@ COMMAND_MODULES = [
     "robodyn.cli.codegen",
     "robodyn.cli.urdf",
     "robodyn.cli.check",
-    "robodyn.cli.serve",
+    "robodyn.web.command",
 ]

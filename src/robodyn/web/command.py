@@ -1,9 +1,13 @@
-"""`robodyn serve`: the local web workbench (Starlette + uvicorn), loopback by default."""
+"""`robodyn serve`: the local web workbench (Starlette + uvicorn), loopback by default.
+
+The web front end sits above the command line (each request runs the command itself,
+jobs.py); so its command is registered from here, by name in cli.COMMAND_MODULES.
+"""
 from __future__ import annotations
 
 import sys
 
-from .common import UserError
+from ..cli.common import UserError
 
 
 def register(sub) -> None:
@@ -23,7 +27,7 @@ def register(sub) -> None:
 
 def cmd_serve(args) -> int:
     import uvicorn
-    from ..web import create_app
+    from .app import create_app
     if not 0 <= args.port <= 65535:
         raise UserError(f"--port {args.port}: expected 0..65535")
     if not args.time_limit > 0 or args.max_body < 1 or args.jobs < 1:
