@@ -107,13 +107,14 @@ class Chain:
             c = A[:3, :3] * sp.Matrix(joint.link.com) + A[:3, 3]
             I = A[:3, :3] * sp.Matrix(joint.link.inertia) * A[:3, :3].T
             m = sp.sympify(joint.link.mass)
-            cl = [sp.expand(x) for x in c]
+            # (not expanded: each scalar kind does its own arithmetic on them, exactly)
+            cl = list(c)
             com.append(cl)
-            Ic.append([[sp.expand(I[r, k]) for k in range(3)] for r in range(3)])
+            Ic.append([[I[r, k] for k in range(3)] for r in range(3)])
             mass.append(m)
-            h.append([sp.expand(m * x) for x in cl])
+            h.append([m * x for x in cl])
             s2 = _skew2(cl)
-            Io.append([[sp.expand(I[r, k] - m * s2[r][k]) for k in range(3)] for r in range(3)])
+            Io.append([[I[r, k] - m * s2[r][k] for k in range(3)] for r in range(3)])
         return cls(robot=robot, n=n, revolute=tuple(j.type == REVOLUTE for j in robot.joints),
                    X_R=X_R, X_p=X_p, mass=mass, com=com, inertia_c=Ic, h=h, inertia_o=Io,
                    armature=[sp.sympify(j.armature) for j in robot.joints],
@@ -152,6 +153,7 @@ class CastChain:
         self.mass = [k(m) for m in chain.mass]
         self.h = [[k(x) for x in v] for v in chain.h]
         self.I = [mat(m) for m in chain.inertia_o]
+        self.com = [[k(x) for x in v] for v in chain.com]
         self.armature = [k(x) for x in chain.armature]
         self.viscous = [k(x) for x in chain.viscous]
         self.coulomb = [k(x) for x in chain.coulomb]
@@ -175,7 +177,7 @@ class CastChain:
     def sincos(self, i: int, qi):
         return dual_sincos(lambda x: self.kind.sincos(i, x), qi)
 
-    def joints(self, q) -> list["JointTransform"]:
+    def transforms(self, q) -> list["JointTransform"]:
         return [JointTransform(self, i, q[i]) for i in range(self.n)]
 
 
