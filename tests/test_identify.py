@@ -88,23 +88,27 @@ def test_rr_planar_exact_base_parameters_by_hand():
 
 
 def test_base_parameters_door_and_base_regressor_on_any_model():
+    """Y P on NumPy, CasADi (numeric and symbolic) and JAX (under jit) regressors."""
+    import casadi as ca
+    import jax
     robot = robodyn.load("rrp_scara")
     base = robot.base_parameters()
     rng = np.random.default_rng(2)
-    Y = robot.numeric().regressor(*(rng.normal(size=(4, robot.n)) for _ in range(3)))
-    np.testing.assert_array_equal(base.base_regressor(Y), Y @ base.P)
-    for backend in ("casadi", "jax"):
-        model = getattr(robot, backend, None)
-        try:
-            m = model() if model else None
-        except (AttributeError, ImportError):
-            m = None
-        if m is None or not hasattr(m, "regressor"):
-            continue              # backends without a regressor (yet): the NumPy Y suffices
-        q, qd, qdd = (rng.normal(size=robot.n) for _ in range(3))
-        Yb = np.asarray(base.base_regressor(np.asarray(m.regressor(q, qd, qdd), dtype=float)))
-        np.testing.assert_allclose(Yb, robot.numeric().regressor(q, qd, qdd) @ base.P,
-                                   rtol=1e-9, atol=1e-12)
+    q, qd, qdd = (rng.normal(size=(4, robot.n)) for _ in range(3))
+    Y = robot.numeric().regressor(q, qd, qdd)
+    expected = Y @ base.P
+    np.testing.assert_array_equal(base.base_regressor(Y), expected)
+    cas = robot.casadi()
+    np.testing.assert_allclose(np.array(base.base_regressor(cas.regressor(q[0], qd[0], qdd[0]))),
+                               expected[0], rtol=1e-12, atol=1e-12)
+    x = ca.SX.sym("x", robot.n)
+    symbolic = ca.Function("Yb", [x], [base.base_regressor(cas.regressor(x, qd[0], qdd[0]))])
+    np.testing.assert_allclose(np.array(symbolic(q[0])), expected[0], rtol=1e-12, atol=1e-12)
+    jx = robot.jax()
+    got = jax.jit(lambda a, b, c: base.base_regressor(jx.regressor(a, b, c)))(q[0], qd[0], qdd[0])
+    # JAX computes in float32 unless x64 is switched on: single-precision tolerance
+    np.testing.assert_allclose(np.asarray(got), expected[0], rtol=1e-5,
+                               atol=1e-5 * np.abs(expected).max())
 
 
 @pytest.mark.slow
