@@ -18,12 +18,22 @@ from .sim import simulate
 __version__ = "0.1.0"
 
 
-def load(source: str | Path) -> Robot:
-    """A robot from a robot file (YAML), a URDF file (.urdf) or the name of a shipped model."""
+def load(source: str | Path, tip: str | None = None, **urdf_options) -> Robot:
+    """A robot from a robot file (YAML), a URDF file (.urdf) or the name of a shipped model.
+
+    For a URDF, `tip` names the link the chain ends at (needed for trees: an arm
+    with a gripper, a humanoid), e.g. ``robodyn.load("panda.urdf", tip="panda_link8")``;
+    `angle_tolerance=` and `triangle_inequality=` are passed on to
+    `robodyn.robot.urdf.load_urdf`, which says what they do. Robot files and
+    shipped models take no options (a TypeError otherwise).
+    """
     from .robot.library import resolve
     if Path(source).suffix.lower() == ".urdf":
         from .robot.urdf import load_urdf
-        return load_urdf(source)
+        return load_urdf(source, tip=tip, **urdf_options)
+    if tip is not None or urdf_options:
+        given = ", ".join(["tip"] * (tip is not None) + sorted(urdf_options))
+        raise TypeError(f"load({str(source)!r}): {given} only apply to URDF files (.urdf)")
     return load_file(resolve(source))
 
 

@@ -6,6 +6,8 @@ from pathlib import Path
 
 from .common import UserError
 
+ANGLE_TOLERANCE_TEXT = "1e-12"     # robodyn.robot.urdf_xml.ANGLE_TOLERANCE (imported lazily)
+
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
@@ -18,15 +20,21 @@ def register(subparsers) -> None:
                    help="robot file to write (default: standard output)")
     p.add_argument("--tip", metavar="LINK",
                    help="the link the chain ends at (needed for trees, e.g. an arm with a gripper)")
-    p.add_argument("--angle-tolerance", type=float, default=1e-9, metavar="RAD",
-                   help="read origin angles this close to a multiple of pi/2 as that multiple "
-                        "(default 1e-9; 1e-5 for files that write pi/2 as 1.5708)")
+    p.add_argument("--angle-tolerance", type=float, default=None, metavar="RAD",
+                   help="read origin angles this close to a multiple of pi/2 (rad) as that "
+                        f"multiple (default {ANGLE_TOLERANCE_TEXT}: only pi/2 written with 12 or "
+                        "more digits; 0 turns it off; 1e-5 for files that write pi/2 as 1.5708)")
+    p.add_argument("--no-triangle-inequality", dest="triangle_inequality", action="store_false",
+                   help="accept link inertias that break the triangle inequality (identified "
+                        "parameters); the robot file then says validate: {triangle_inequality: "
+                        "false}")
     p.set_defaults(run=cmd_import_urdf)
 
 
 def cmd_import_urdf(args) -> int:
     from ..robot.parse import RobotFileError, loads
     from ..robot.urdf import load_urdf
+    from ..robot.urdf_xml import ANGLE_TOLERANCE
     from ..robot.write import RobotWriteError, robot_to_yaml
 
     out = Path(args.output) if args.output else None
@@ -35,11 +43,14 @@ def cmd_import_urdf(args) -> int:
             raise UserError(f"-o {out}: is a directory; give a file name")
         if not out.parent.exists():
             raise UserError(f"-o {out}: folder {out.parent} does not exist")
+    if args.angle_tolerance is None:
+        args.angle_tolerance = ANGLE_TOLERANCE
     try:
         if not 0 <= args.angle_tolerance < 0.1:
             raise UserError(f"--angle-tolerance {args.angle_tolerance}: expected a small "
                             "angle in radians (0 to 0.1)")
-        robot = load_urdf(args.urdf, tip=args.tip, angle_tolerance=args.angle_tolerance)
+        robot = load_urdf(args.urdf, tip=args.tip, angle_tolerance=args.angle_tolerance,
+                          triangle_inequality=args.triangle_inequality)
         header = (f"Converted by robodyn import-urdf from {args.urdf}"
                   + (f" (chain from the root to link {args.tip})" if args.tip else "")
                   + ".\nModified DH frames on the URDF joint axes; gravity of the URDF root "
