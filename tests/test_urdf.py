@@ -37,7 +37,7 @@ from robots_random import random_states
 
 import pinocchio as pin
 
-RTOL = 1e-9
+RTOL = 1e-12
 
 
 def assert_close(actual, expected, rtol=RTOL, err_msg=""):

@@ -48,7 +48,7 @@ import sympy as sp
 from .expr import is_valid_name
 from .model import PRISMATIC, REVOLUTE, Joint, Link, Robot, Tool, joint_symbol
 from .urdf_chain import Chain
-from .urdf_xml import ANGLE_TOLERANCE, UrdfFile, read_urdf, rpy_matrix
+from .urdf_xml import ANGLE_TOLERANCE, MAX_NAME, UrdfFile, excerpt, read_urdf, rpy_matrix
 
 GRAVITY = 9.81                      # m/s², along -z of the URDF root frame (ROS, Pinocchio)
 JOINT_KINDS = {"revolute": REVOLUTE, "continuous": REVOLUTE, "prismatic": PRISMATIC}
@@ -117,9 +117,13 @@ def urdf_robot(urdf: UrdfFile, tip: str | None = None, *, triangle_inequality: b
         rel = np.linalg.inv(frames[i]) @ frames[i + 1]
         alpha, a, theta, d = _dh_from_transform(rel)
         check = _modified_dh(alpha, a, theta, d)
-        if not np.allclose(check, rel, atol=1e-9):
-            raise RuntimeError(f"{urdf.file}: internal error: DH row {i + 1} does not reproduce the "
-                               "frame construction")
+        scale = max(1.0, float(np.abs(rel[:3, 3]).max()))
+        if not (np.allclose(check[:3, :3], rel[:3, :3], atol=1e-9)
+                and np.allclose(check[:3, 3], rel[:3, 3], atol=1e-9 * scale)):
+            # only reachable with extreme geometry (nearly parallel axes far apart)
+            urdf.fail(f"joint {excerpt(moving[i].name, MAX_NAME)}",
+                      f"its DH row (common normal {scale:.3g} m long) cannot be computed in "
+                      "double precision: the joint axes are too close to parallel")
         rows.append((alpha, a, theta, d))
 
     # bodies in their DH frames
@@ -250,7 +254,7 @@ def _tool(T: np.ndarray, clean: bool) -> Tool | None:
         roll = 0.0
         yaw = math.atan2(-R[0, 1], R[1, 1])
     if not np.allclose(rpy_matrix(roll, pitch, yaw, tol=0.0), R, atol=1e-9):
-        raise RuntimeError("internal error: the tool's roll-pitch-yaw do not reproduce it")
+        raise RuntimeError("internal error: the tool's roll-pitch-yaw do not reproduce it")   # a bug
     xyz = [_length(v) for v in p]
     rpy = [_angle(v, clean) for v in (roll, pitch, yaw)]
     if all(v == 0 for v in xyz + rpy):

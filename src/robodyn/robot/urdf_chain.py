@@ -110,7 +110,8 @@ class Chain:
     def _path_to(self, tip: str) -> list[UrdfJoint]:
         if tip not in self.links:
             names = list(self.links)
-            shown = ", ".join(names[:20]) + (f", ... ({len(names)} links)" if len(names) > 20 else "")
+            shown = ", ".join(_q(n) for n in names[:20]) + \
+                (f", ... ({len(names)} links)" if len(names) > 20 else "")
             self.urdf.fail(f"tip link {_q(tip)}", f"not found in the file (links: {shown})")
         path = []
         link = tip

@@ -5,7 +5,8 @@ declared (no "billion laughs", no external entity, no file or URL fetched);
 the file size, the number of elements and their depth are bounded; every
 number robodyn reads (origin, axis, mass, inertia, dynamics, limit, mimic) must
 be a plain decimal (`-1.5e-3`; no `nan`, `inf`, `1_0`, `${pi/2}`) of at most
-64 characters whose value is finite. Each problem is a RobotFileError naming
+64 characters whose value is finite and, but for joint limits, at most 1e9 in
+magnitude (so that no product in the conversion overflows). Each problem is a RobotFileError naming
 the file, the element (`link 'x'`, `joint 'y'`) and the attribute.
 
 Only syntax is checked here. Whether a link's inertia is physical or a joint's
@@ -31,6 +32,7 @@ MAX_DEPTH = 64                 # URDF needs 4 levels
 MAX_NAME = 256                 # characters of a link, joint or robot name
 MAX_NUMBER = 64                # characters of one number
 EXCERPT = 40                   # characters of a bad value quoted in a message
+MAX_MAGNITUDE = 1e9            # m, kg, kg m², rad, N m s: beyond any robot (limits: finite only)
 
 ANGLE_TOLERANCE = 1e-12        # rad: origin angles this close to k π/2 are k π/2 (see load_urdf)
 
@@ -150,12 +152,15 @@ class _Reader:
     def fail(self, entry: str, problem: str):
         raise RobotFileError(self.file, entry, problem)
 
-    def number_text(self, entry: str, text: str) -> float:
+    def number_text(self, entry: str, text: str, bound: float = MAX_MAGNITUDE) -> float:
         if len(text) > MAX_NUMBER or not _NUMBER.fullmatch(text):
             self.fail(entry, f"expected a decimal number, got {excerpt(text)}")
         value = float(text)
         if not math.isfinite(value):
             self.fail(entry, f"{excerpt(text)} is out of the range of double precision")
+        if abs(value) > bound:
+            self.fail(entry, f"{excerpt(text)} is larger than {bound:g} in magnitude: not a "
+                      "robot's size (SI units)")
         return value
 
     def floats(self, entry: str, text: str | None, n: int, default: tuple) -> np.ndarray:
@@ -166,8 +171,9 @@ class _Reader:
             self.fail(entry, f"expected {n} numbers, got {excerpt(text)}")
         return np.array([self.number_text(entry, p) for p in parts])
 
-    def number(self, entry: str, text: str | None, default: float) -> float:
-        return default if text is None else self.number_text(entry, text.strip())
+    def number(self, entry: str, text: str | None, default: float,
+               bound: float = MAX_MAGNITUDE) -> float:
+        return default if text is None else self.number_text(entry, text.strip(), bound)
 
     def name(self, entry: str, el) -> str:
         name = el.get("name")
@@ -188,10 +194,11 @@ class _Reader:
         T[:3, 3] = xyz
         return T
 
-    def attr(self, entry: str, el, tag: str, key: str, default: float) -> float:
+    def attr(self, entry: str, el, tag: str, key: str, default: float,
+             bound: float = MAX_MAGNITUDE) -> float:
         sub = el.find(tag) if el is not None else None
         return self.number(f"{entry}: <{tag} {key}>", sub.get(key) if sub is not None else None,
-                           default)
+                           default, bound)
 
     # -- elements ---------------------------------------------------------------
     def inertial(self, entry: str, link) -> Inertial | None:
@@ -227,7 +234,7 @@ class _Reader:
         axis = self.floats(f"{entry}: <axis xyz>", axis_el.get("xyz") if axis_el is not None
                            else None, 3, (1, 0, 0))
         for key in ("lower", "upper", "effort", "velocity"):   # read for syntax only
-            self.attr(entry, el, "limit", key, 0.0)
+            self.attr(entry, el, "limit", key, 0.0, bound=math.inf)
         mimic = None
         m = el.find("mimic")
         if m is not None:
@@ -249,7 +256,7 @@ def read_urdf(path: str | Path, angle_tolerance: float = ANGLE_TOLERANCE) -> Urd
     root = parse_xml(path)
     reader = _Reader(path, angle_tolerance)
     if root.tag != "robot":
-        reader.fail("", f"not a URDF file: the top element is <{excerpt(root.tag)}>, "
+        reader.fail("", f"not a URDF file: the top element is <{root.tag[:EXCERPT]}>, "
                     "expected <robot>")
     name = root.get("name") or path.stem
     if len(name) > MAX_NAME:

@@ -4,6 +4,8 @@
 # Masses and centres of mass are Universal Robots' published values; the inertias are the
 # URDF's uniform-cylinder approximations. Unlike `ur5` (UR's point masses, singular D),
 # this model can be simulated. Frames: modified DH on the URDF joint axes.
+# The two offsets of -4.9e-12 rad are the URDF's rpy 1.57079632679 (pi/2 - 4.9e-12), read
+# as written, as Pinocchio reads it.
 name: Universal Robots UR5 (ur_description URDF inertias)
 source: "ROS-Industrial ur_description ur5_robot.urdf via example-robot-data 6.0.0; converted by robodyn import-urdf"
 convention: modified
@@ -19,6 +21,7 @@ joints:
   - name: shoulder_lift_joint
     type: revolute
     alpha: -pi/2
+    offset: -4.89657334287251e-12
     link:
       mass: 8.393
       com: [0.28, 0, 0.13585]
@@ -34,6 +37,7 @@ joints:
     type: revolute
     a: 0.39225
     d: 0.10915
+    offset: -4.896591786318936e-12
     link:
       mass: 1.219
       com: [0, 0, -0.093]
