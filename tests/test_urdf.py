@@ -3,23 +3,18 @@
 The same file is read by `load_urdf` (which re-describes the chain as a
 modified-DH robot: new frames, re-expressed inertias, rotated gravity) and by
 `pin.buildModelFromUrdf` (which keeps the URDF's frames); τ, D and G must agree
-at random states to rtol 1e-9 (absolute floor 1e-9 × the quantity's largest
-entry). Angles such as 1.57079632679 are read as π/2 by robodyn, which moves
-the results by ~1e-11 relative; everything else agrees to ~1e-15.
-
-Files: UR5 and Panda from the `example-robot-data` package (6.x ships the URDFs
-under its cmeel prefix, share/example-robot-data/robots/...), and random
-synthetic chains that exercise what those two do not: arbitrary axes, a first
-axis that is not vertical, prismatic and continuous joints, parallel,
-intersecting and coincident consecutive axes, fixed joints inside the chain and
-fixed side branches.
+at random states to rtol 1e-12 (absolute floor 1e-12 × the quantity's largest
+entry). Every chain of every robot of example-robot-data is compared in
+test_urdf_robots.py; this file holds UR5 and Panda, the options (tip, angle
+tolerance, mimic joints, the triangle-inequality opt-out), random synthetic
+chains that exercise what real robots do not (arbitrary axes, a first axis that
+is not vertical, prismatic and continuous joints, parallel, intersecting and
+coincident consecutive axes, fixed joints inside the chain and fixed side
+branches) and bad files. Untrusted files: test_urdf_safety.py.
 """
 from __future__ import annotations
 
-import functools
-import importlib.metadata
 import math
-import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -34,6 +29,7 @@ from robodyn.robot.urdf import load_urdf
 from robodyn.robot.write import robot_to_yaml
 
 from robots_random import random_states
+from urdf_reference import erd_file
 
 import pinocchio as pin
 
@@ -47,26 +43,6 @@ def assert_close(actual, expected, rtol=RTOL, err_msg=""):
 
 
 # -- the example-robot-data files ------------------------------------------------
-@functools.lru_cache(maxsize=None)
-def erd_file(relative: str) -> Path:
-    """A file of example-robot-data's robots/ folder, wherever the package put it."""
-    candidates = []
-    for dist in ("example-robot-data", "example-robot-data-loaders"):
-        try:
-            files = importlib.metadata.distribution(dist).files or []
-        except importlib.metadata.PackageNotFoundError:
-            continue
-        candidates += [Path(importlib.metadata.distribution(dist).locate_file(f))
-                       for f in files if str(f).replace("\\", "/").endswith(relative)]
-    found = [p for p in candidates if p.exists()]
-    if not found:                                   # installed some other way: look for it
-        for prefix in {sys.prefix, sys.base_prefix}:
-            found += Path(prefix).glob(f"**/example-robot-data/robots/{relative}")
-    if not found:
-        pytest.fail(f"example-robot-data with {relative} is not installed (a test dependency)")
-    return found[0]
-
-
 UR5 = "ur_description/urdf/ur5_robot.urdf"
 PANDA = "panda_description/urdf/panda.urdf"
 PANDA_HAND_LINKS = {"panda_hand", "panda_hand_tcp", "panda_leftfinger", "panda_rightfinger"}
