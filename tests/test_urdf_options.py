@@ -10,7 +10,7 @@ import sympy as sp
 
 import robodyn
 from robodyn.cli import main
-from robodyn.numeric.rnea import RecursiveNumeric, rnea
+from robodyn.numeric import RecursiveNumeric, rnea
 from robodyn.robot.parse import RobotFileError
 from robodyn.robot.urdf import load_urdf
 

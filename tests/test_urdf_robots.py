@@ -37,7 +37,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from robodyn.numeric.rnea import RecursiveNumeric, rnea
+from robodyn.numeric import RecursiveNumeric, rnea
 from robodyn.robot.parse import RobotFileError
 from robodyn.robot.urdf import load_urdf, read_urdf, urdf_robot
 
