@@ -27,7 +27,7 @@ import numpy as np
 from .parse import RobotFileError
 
 MAX_BYTES = 16 * 2**20         # the largest URDF of example-robot-data has 0.2 MB
-MAX_ELEMENTS = 200_000         # ... and 2 700 elements
+MAX_ELEMENTS = 50_000          # ... and 2 700 elements
 MAX_DEPTH = 64                 # URDF needs 4 levels
 MAX_NAME = 256                 # characters of a link, joint or robot name
 MAX_NUMBER = 64                # characters of one number
