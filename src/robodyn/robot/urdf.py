@@ -32,8 +32,10 @@ of π/2 are taken as that multiple: 1.570796326795 is π/2, but 1.57079632679
 URDF reader do; the difference 4.9e-12 rad is far below any machining, yet it
 moves the dynamics by ~1e-11 relative. Computed results are cleaned only of
 float noise (1e-15 rad, 1e-14 m). `angle_tolerance=0` turns snapping off.
-Nearly parallel axes are represented exactly, which in DH means a common
-normal far away (a huge d); see `load_urdf`.
+Consecutive axes within 1e-9 rad of parallel are taken as parallel (centauro's
+legs are 2e-13 rad off: exact DH would put their common normal 1e12 m away,
+where double precision keeps no digits); beyond that, nearly parallel axes are
+represented exactly, with a far common normal (a huge d); see `load_urdf`.
 `<dynamics damping friction>` become the joint's viscous and Coulomb friction.
 """
 from __future__ import annotations
