@@ -16,13 +16,15 @@ parallel (centauro's legs are 2e-13 rad off; exact DH would put their common
 normal 1e12 m away, where double precision has no digits left). With
 `angle_tolerance=0` the first source goes and the largest difference is 1e-13.
 
-q̈ solves D q̈ = τ - h, which amplifies any difference in D or τ by the
-condition of that system: relative 1e-12 times
+q̈ (ABA) for torques τ: robodyn's q̈ must satisfy Pinocchio's equations of
+motion, |D q̈ + h - τ| ≤ 1e-12 (|D| |q̈| + |h| + |τ|) (the backward error, which
+conditioning does not touch), and q̈ itself must agree to relative 1e-12 times
 κ = |D⁻¹| (|D| |q̈| + |τ| + |h|) / |q̈| (2-norms, Pinocchio's numbers), the
-standard bound for a perturbed linear system. κ is 1-10 for most chains; the
-hands and fingers (tiny link inertias next to an arm's) reach 1e7. Chains whose
-D is singular (a chain ending in massless links) have no forward dynamics:
-checked only for τ and D.
+standard bound for a perturbed linear system. κ is large for hands and wrists
+(tiny link inertias next to an arm's: 143 chains above 1e3, up to 7e6), yet the
+measured q̈ differences stay below 1e-12 in all chains but icub's imu_frame
+(2.3e-11, κ 6.9e6). Chains whose D is singular (romeo_laas_small's grippers end
+in massless links) have no forward dynamics: checked for τ and D only.
 
 Refusals are part of the check: a chain is refused exactly when the file says
 something robodyn cannot model, read here from the XML independently — two
@@ -119,11 +121,18 @@ def compare_chain(robot, chain, seed: int) -> dict:
         if np.linalg.cond(D_p) > SINGULAR:
             singular = True
             continue
+        mine = num.forward_dynamics(q[k], qd[k], tau_fd[k])
         expected = ref.forward_dynamics(q[k], qd[k], tau_fd[k])
         h = ref.rnea(q[k], qd[k], np.zeros(robot.n)) + ref.friction(qd[k])
+        # backward: robodyn's q̈ satisfies Pinocchio's equations of motion to 1e-12
+        residual = float(np.linalg.norm(D_p @ mine + h - tau_fd[k]))
+        size = float(np.linalg.norm(D_p, 2) * np.linalg.norm(mine) + np.linalg.norm(h)
+                     + np.linalg.norm(tau_fd[k]))
+        assert residual <= RTOL * size, f"{chain.id}: D q̈ + h - τ = {residual / size:.1e}"
+        # forward: q̈ itself, within what the conditioning of D q̈ = τ - h allows
         kap = fd_amplification(D_p, expected, tau_fd[k], h)
         kappa = max(kappa, kap)
-        assert_close(num.forward_dynamics(q[k], qd[k], tau_fd[k]), expected, rtol=RTOL * max(1.0, kap),
+        assert_close(mine, expected, rtol=RTOL * max(1.0, kap),
                      what=f"{chain.id}: forward dynamics (kappa {kap:.1e})")
     return {"kappa": kappa, "singular": singular}
 

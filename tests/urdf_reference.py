@@ -55,14 +55,15 @@ def erd_file(relative: str) -> Path:
     return matches[0]
 
 
-def erd_urdfs() -> list[Path]:
+@functools.lru_cache(maxsize=None)
+def erd_urdfs() -> tuple[Path, ...]:
     """Every URDF of example-robot-data that has at least one moving joint."""
     out = []
     for path in sorted(erd_robots_folder().glob("**/*.urdf")):
         root = ET.parse(path).getroot()
         if any(j.get("type") in MOVING for j in root.iter("joint")):
             out.append(path)
-    return out
+    return tuple(out)
 
 
 # -- chains, from the XML alone ----------------------------------------------------
@@ -160,7 +161,8 @@ def _without_geometry(link):
     return out
 
 
-def serial_chains(path: Path) -> list[Chain]:
+@functools.lru_cache(maxsize=None)
+def serial_chains(path: Path) -> tuple[Chain, ...]:
     tree = _Tree(path)
     seen, chains = set(), []             # the moving joints of the chains found so far
     for leaf in tree.links:
@@ -170,7 +172,7 @@ def serial_chains(path: Path) -> list[Chain]:
         if chain.joints and chain.joints not in seen:
             seen.add(chain.joints)
             chains.append(chain)
-    return chains
+    return tuple(chains)
 
 
 def chain_to(path: Path, tip: str) -> Chain:
