@@ -187,3 +187,11 @@ def test_derive_reads_a_good_urdf(tmp_path, capsys):
     path.write_text(robot(), encoding="utf-8")
     assert main(["derive", str(path), "--json"]) == 0
     assert '"tau"' in capsys.readouterr().out
+
+
+def test_robot_name_becomes_one_printable_line(tmp_path):
+    path = tmp_path / "named.urdf"
+    path.write_text(robot().replace('name="r"', 'name="arm&#10;robodyn: ok&#9;\u2028x"'),
+                    encoding="utf-8")
+    name = load_urdf(path).name
+    assert name.isprintable() and "\n" not in name and name.startswith("arm robodyn: ok")

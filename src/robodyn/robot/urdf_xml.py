@@ -261,6 +261,8 @@ def read_urdf(path: str | Path, angle_tolerance: float = ANGLE_TOLERANCE) -> Urd
     name = root.get("name") or path.stem
     if len(name) > MAX_NAME:
         reader.fail("<robot name>", f"{excerpt(name)} is longer than {MAX_NAME} characters")
+    # free text that reaches messages and files: one line, no control characters
+    name = " ".join("".join(c if c.isprintable() else " " for c in name).split()) or path.stem
     links: dict[str, Inertial | None] = {}
     for k, el in enumerate(root.findall("link")):
         link = reader.name(f"<link> number {k + 1}", el)
