@@ -59,6 +59,7 @@ GEOM_TOL = 1e-9          # m and rad: parallel / intersecting / coincident axes
 ANGLE_NOISE = 1e-15      # rad: computed angles this close to k π/2 are k π/2
 LENGTH_NOISE = 1e-14     # m: computed lengths below this are 0
 INERTIA_NOISE = 1e-14    # relative to the link's largest inertia entry
+GRAVITY_NOISE = 1e-13    # m/s²: gravity components below this are 0
 LENGTH_TIDY = 1e-15      # m: float noise of frame changes, rounded away (see _tidy)
 INERTIA_TIDY = 1e-15     # relative to the link's largest inertia entry
 
@@ -154,7 +155,7 @@ def urdf_robot(urdf: UrdfFile, tip: str | None = None, *, triangle_inequality: b
     tool = _tool(T_tool, clean)
 
     R0 = frames[0][:3, :3]
-    gravity = sp.ImmutableMatrix([_number(_snap_zero(g, LENGTH_NOISE))
+    gravity = sp.ImmutableMatrix([_number(_snap_zero(g, GRAVITY_NOISE))
                                   for g in R0.T @ np.array([0.0, 0.0, -GRAVITY])])
     symbols = {}
     for name in names:
