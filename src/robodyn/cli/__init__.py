@@ -8,6 +8,8 @@ import argparse
 import importlib
 import sys
 
+import numpy as np
+
 from .common import EXIT_BAD_INPUT, UserError
 
 
@@ -18,7 +20,10 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return EXIT_BAD_INPUT
     try:
-        return args.run(args)
+        # overflow and 0/0 are reported by the checks at the boundaries, as errors naming
+        # what overflowed; NumPy's own warnings would only precede them as noise
+        with np.errstate(all="ignore"):
+            return args.run(args)
     except UserError as exc:
         print(f"robodyn: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -5,7 +5,7 @@ import re
 import sys
 from pathlib import Path
 
-from .common import UserError, load_robot, parse_sets
+from .common import UserError, load_robot, parse_sets, write_files
 
 LANG_CHOICES = ("c", "python", "octave", "julia")
 
@@ -65,12 +65,10 @@ def cmd_codegen(args) -> int:
     except NumericError as exc:
         raise UserError(str(exc)) from None
     files = sources(cm, args.lang, prefix)
-    out.mkdir(parents=True, exist_ok=True)
-    for name, text in files.items():
-        path = out / name
-        tmp = path.with_name(path.name + ".part")
-        tmp.write_text(text, encoding="utf-8")
-        tmp.replace(path)
+    for name in files:
+        if (out / name).exists() and not (out / name).is_file():
+            raise UserError(f"-o {out}: {out / name} exists and is not a regular file")
+    for path in write_files(out, files):             # all files or none
         print(f"wrote {path}", file=sys.stderr)
     print(f"{robot.name}: {robot.n} joints, {args.lang}")
     print(cm.op_table())

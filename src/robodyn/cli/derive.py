@@ -5,7 +5,7 @@ import json
 import sys
 from pathlib import Path
 
-from .common import UserError, derive_model, load_robot, parse_sets
+from .common import UserError, derive_model, load_robot, parse_sets, write_files
 
 
 def register(sub) -> None:
@@ -73,10 +73,7 @@ def cmd_report(args) -> int:
         raise UserError(f"-o {out}: is a directory; give a file name")
     if out.exists() and not out.is_file():
         raise UserError(f"-o {out}: exists and is not a regular file")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(out.name + ".part")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(out)                      # all or nothing
+    write_files(out.parent, {out.name: text})          # all or nothing
     print(f"wrote {out}", file=sys.stderr)
     return 0
 

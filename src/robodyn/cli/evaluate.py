@@ -5,7 +5,8 @@ import json
 
 import numpy as np
 
-from .common import UserError, derive_model, load_robot, parse_force, parse_sets, parse_vector
+from .common import (UserError, derive_model, finite_result, load_robot, parse_force, parse_sets,
+                     parse_vector)
 
 
 def register(sub) -> None:
@@ -63,6 +64,7 @@ def cmd_eval(args) -> int:
         result = num.evaluate(q, qd, qdd)
     except NumericError as exc:
         raise UserError(str(exc)) from None
+    finite_result("eval", result)
     out = {k: np.asarray(v).tolist() for k, v in result.items()}
     if tau is not None:
         out["tau"] = tau.tolist()
@@ -73,8 +75,9 @@ def cmd_eval(args) -> int:
                                args.force_order, values)
         out.update(force=wrench["force"], force_order=args.force_order,
                    tau_force=wrench["tau"], jacobian=wrench["jacobian"])
+        finite_result("eval --force", {"tau_force": out["tau_force"]})
     if args.json:
-        print(json.dumps(out))
+        print(json.dumps(out, allow_nan=False))
     else:
         print(eval_text(robot, out))
     return 0
@@ -113,8 +116,9 @@ def cmd_wrench(args) -> int:
         out = wrench_report(robot, q, force, args.order, values)
     except NumericError as exc:
         raise UserError(str(exc)) from None
+    finite_result("wrench", {k: out[k] for k in ("tau", "jacobian") if k in out})
     if args.json:
-        print(json.dumps(out))
+        print(json.dumps(out, allow_nan=False))
         return 0
     names = [j.name for j in robot.joints]
     rows = (("tx", "ty", "tz", "fx", "fy", "fz") if args.order == "book"

@@ -24,7 +24,8 @@ import numpy as np
 from ..sim.control import CONTROLLERS
 from ..sim.integrate import DEFAULT_FRICTION_EPSILON, METHODS
 from ..sim.trajectory import KINDS
-from .common import UserError, load_robot, parse_numbers, parse_sets, parse_vector
+from .common import (UserError, load_robot, parse_numbers, parse_sets, parse_vector,
+                     staged_outputs)
 
 STILL_SUFFIXES = (".png", ".jpg", ".jpeg", ".pdf", ".svg")
 GAIN_KEYS = {"none": (), "pd": ("kp", "kd"), "pd-gravity": ("kp", "kd"),
@@ -269,16 +270,17 @@ def cmd_simulate(args) -> int:
     except ValueError as exc:
         raise UserError(str(exc)) from None
     from ..sim.plots import save_plots
-    out.mkdir(parents=True, exist_ok=True)
-    written = [result.to_csv(out / "trajectory.csv")]
-    if not args.no_plots:
-        written += save_plots(result, out)
-    if args.animate:
-        from ..sim.animate import animate
-        written.append(animate(numeric.kinematics, result.t, result.q, out / "animation.gif",
-                               max_frames=args.frames))
+    outputs = staged_outputs(out)                   # the csv, the plots, the GIF: all or none
+    with outputs as stage:
+        result.to_csv(stage.path("trajectory.csv"))
+        if not args.no_plots:
+            save_plots(result, stage.dir)
+        if args.animate:
+            from ..sim.animate import animate
+            animate(numeric.kinematics, result.t, result.q, stage.path("animation.gif"),
+                    max_frames=args.frames)
     print(summary(result), file=sys.stdout)
-    for path in written:
+    for path in outputs.written:
         print(f"wrote {path}", file=sys.stderr)
     return 0 if result.status != "failed" else 1
 
@@ -346,7 +348,8 @@ def cmd_animate(args) -> int:
             raise UserError("a still image needs --q (one value per joint)")
         if to is not None or args.csv:
             raise UserError("--to and --csv make a GIF: use -o out.gif")
-        still(kin, q, out, frames=not args.no_frames)
+        with staged_outputs(out.parent) as stage:
+            still(kin, q, stage.path(out.name), frames=not args.no_frames)
         print(f"wrote {out}", file=sys.stderr)
         return 0
     if not args.frames >= 2:
@@ -369,7 +372,9 @@ def cmd_animate(args) -> int:
         result = simulate(numeric, None, duration=args.duration,
                           rate=(args.frames - 1) / args.duration, q0=q)
         t, qs = result.t, result.q
-    animate(kin, t, qs, out, frames=not args.no_frames, max_frames=args.frames)
+    with staged_outputs(out.parent) as stage:
+        animate(kin, t, qs, stage.path(out.name), frames=not args.no_frames,
+                max_frames=args.frames)
     print(f"wrote {out}", file=sys.stderr)
     return 0
 

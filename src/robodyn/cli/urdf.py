@@ -4,7 +4,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from .common import UserError
+from .common import UserError, write_files
 
 
 def register(subparsers) -> None:
@@ -51,9 +51,7 @@ def cmd_import_urdf(args) -> int:
     if out is None:
         sys.stdout.write(text)
         return 0
-    tmp = out.with_name(out.name + ".part")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(out)                      # all or nothing
+    write_files(out.parent, {out.name: text})          # all or nothing
     kinds = "".join("R" if j.type == "revolute" else "P" for j in robot.joints)
     print(f"wrote {out}: {robot.name}, {robot.n} joints ({kinds})", file=sys.stderr)
     return 0

@@ -4,6 +4,18 @@ from __future__ import annotations
 import sympy as sp
 
 
+def subexpression_prefix(robot, base: str = "x") -> str:
+    """A prefix P such that no name of `robot` (joint variables, velocities, parameters)
+    has the form P<digits>: the recursive form's names P0, P1, ... never collide."""
+    import re
+    names = {s.name for s in tuple(robot.q) + tuple(robot.qd) + tuple(robot.qdd)}
+    names |= {s.name for s in robot.parameters}
+    prefix = base
+    while any(re.fullmatch(re.escape(prefix) + r"\d+", n) for n in names):
+        prefix += "_"
+    return prefix
+
+
 def expr_text(e) -> str:
     """A string `sympy.sympify` parses back to the same expression."""
     return sp.sstr(sp.sympify(e), order="none")

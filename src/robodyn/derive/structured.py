@@ -21,6 +21,7 @@ import sympy as sp
 
 from ..robot.frames import split_transform
 from ..robot.model import REVOLUTE, Robot
+from .export import subexpression_prefix
 from .model import DynamicModel, friction_vector
 from .steps import Derivation
 
@@ -57,7 +58,7 @@ def _rows(m: sp.Matrix):
 
 def newton_euler_structured(robot: Robot, progress=None) -> DynamicModel:
     n, q, qd = robot.n, robot.q, robot.qd
-    tape = Tape()
+    tape = Tape(prefix=subexpression_prefix(robot))
     tick = progress or (lambda *_: None)
     rec = Derivation(robot, "newton-euler")
     zero3 = [sp.S.Zero] * 3

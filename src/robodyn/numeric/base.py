@@ -1,6 +1,9 @@
 """The interface every numeric evaluator offers, for one state or a batch (leading axes)."""
 from __future__ import annotations
 
+import functools
+import math
+
 import numpy as np
 
 
@@ -16,6 +19,54 @@ def check_forward(qdd, D):
                        "(a link without inertia about a joint axis? give it inertia or armature)")
 
 
+def all_finite(a) -> bool:
+    """Every entry finite; a sum first for small arrays (a quarter of isfinite's cost)."""
+    a = np.asarray(a)
+    if a.size <= 64 and a.dtype.kind == "f" and math.isfinite(sum(a.ravel().tolist())):
+        return True
+    return bool(np.all(np.isfinite(a)))
+
+
+def _inputs_problem(names, arrays) -> str | None:
+    for name, a in zip(names, arrays):
+        if a is not None and not all_finite(np.asarray(a, dtype=float)):
+            return f"{name} holds a value that is not a finite number"
+    return None
+
+
+def _checked(kind: str, method):
+    """Wrap a public method so that its result is finite or a NumericError says why."""
+    if getattr(method, "_finite_checked", False):
+        return method
+    names = ("q", "qd", "tau") if kind == "forward" else ("q", "qd", "qdd")
+
+    @functools.wraps(method)
+    def wrapper(self, *args, **kwargs):
+        result = method(self, *args, **kwargs)
+        if all_finite(result):
+            return result
+        given = list(args) + [kwargs.get(n) for n in names[len(args):]]
+        problem = _inputs_problem(names, given[:3])
+        if problem:
+            raise NumericError(f"{'forward' if kind == 'forward' else 'inverse'} dynamics: "
+                               f"{problem}")
+        if kind == "forward":
+            with np.errstate(all="ignore"):
+                D = np.asarray(self.mass_matrix(given[0]), dtype=float)
+            if not all_finite(D):
+                raise NumericError("forward dynamics: the mass matrix D(q) overflows double "
+                                   "precision at this state")
+            eig = np.linalg.eigvalsh(D)
+            if np.any(eig[..., 0] <= 1e-12 * np.abs(eig[..., -1])):
+                check_forward(np.full(np.shape(result), np.nan), D)
+            raise NumericError("forward dynamics: q̈ overflows double precision at this state "
+                               "(velocities or torques too large?)")
+        raise NumericError("inverse dynamics: τ overflows double precision at this state "
+                           "(velocities or accelerations too large?)")
+    wrapper._finite_checked = True
+    return wrapper
+
+
 class NumericDynamics:
     """τ = D(q) q̈ + C(q, q̇) + G(q) + b(q̇) on numbers.
 
@@ -25,6 +76,14 @@ class NumericDynamics:
     """
     n: int
     route: str = "?"
+
+    def __init_subclass__(cls, **kwargs):
+        # every evaluator's forward and inverse dynamics give finite numbers or a
+        # NumericError: checked here, at the boundary, not inside each kernel
+        super().__init_subclass__(**kwargs)
+        for name, kind in (("forward_dynamics", "forward"), ("inverse_dynamics", "inverse")):
+            if name in cls.__dict__:
+                setattr(cls, name, _checked(kind, cls.__dict__[name]))
 
     # -- to implement ------------------------------------------------------
     def mass_matrix(self, q):
@@ -83,3 +142,7 @@ class NumericDynamics:
             return tuple(out)
         shape = np.broadcast_shapes(*(a.shape for a in out))
         return tuple(np.broadcast_to(a, shape) for a in out)
+
+
+NumericDynamics.forward_dynamics = _checked("forward", NumericDynamics.forward_dynamics)
+NumericDynamics.inverse_dynamics = _checked("inverse", NumericDynamics.inverse_dynamics)

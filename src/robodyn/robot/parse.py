@@ -8,8 +8,9 @@ from typing import Any
 import sympy as sp
 import yaml
 
-from .expr import ExpressionError, is_valid_name, parse_scalar
+from .expr import RESERVED, ExpressionError, excerpt, is_valid_name, parse_scalar
 from .model import CONVENTIONS, JOINT_TYPES, Joint, Link, Robot, Tool, joint_symbol
+from .safe_yaml import MAX_FILE_BYTES, YAMLLimitError, safe_load
 
 TOP_KEYS = {"name", "convention", "gravity", "joints", "tool", "values", "source", "description",
             "validate"}
@@ -19,6 +20,10 @@ LINK_KEYS = {"mass", "com", "inertia"}
 FRICTION_KEYS = {"viscous", "coulomb"}
 TOOL_KEYS = {"xyz", "rpy"}
 INERTIA_KEYS = {"xx", "yy", "zz", "xy", "xz", "yz"}
+MAX_JOINTS = 64
+MAX_NAME = 200              # characters of the robot's name
+TRIANGLE_HINT = ("; an identified parameter set may break it: add "
+                 "'validate: {triangle_inequality: false}' to the file to accept it")
 
 
 class RobotFileError(ValueError):
@@ -33,6 +38,9 @@ class RobotFileError(ValueError):
 def load_file(path: str | Path) -> Robot:
     path = Path(path)
     try:
+        if path.stat().st_size > MAX_FILE_BYTES:
+            raise RobotFileError(str(path), "", f"file of {path.stat().st_size} bytes is too "
+                                 f"large for a robot description (at most {MAX_FILE_BYTES})")
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise RobotFileError(str(path), "", "no such file") from None
@@ -42,8 +50,15 @@ def load_file(path: str | Path) -> Robot:
 
 
 def loads(text: str, source: str = "<string>") -> Robot:
+    if len(text) > MAX_FILE_BYTES:
+        raise RobotFileError(source, "", f"text of {len(text)} characters is too large for a "
+                             f"robot description (at most {MAX_FILE_BYTES})")
     try:
-        data = yaml.safe_load(text)
+        data = safe_load(text)
+    except YAMLLimitError as exc:
+        mark = exc.problem_mark
+        at = f"line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        raise RobotFileError(source, at, exc.problem) from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         at = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "YAML"
@@ -68,7 +83,8 @@ class _Parser:
             self.fail(entry, f"expected a mapping ({what}), got {_kind(data)}")
         unknown = sorted(str(k) for k in data if k not in allowed)
         if unknown:
-            self.fail(entry, f"unknown key {unknown[0]!r} (allowed: {', '.join(sorted(allowed))})")
+            self.fail(entry, f"unknown key {excerpt(unknown[0])} "
+                      f"(allowed: {', '.join(sorted(allowed))})")
         return data
 
     def scalar(self, entry: str, value: Any) -> sp.Expr:
@@ -91,6 +107,8 @@ class _Parser:
         if not isinstance(joints_data, list) or not joints_data:
             self.fail("joints", "expected a non-empty list of joints"
                       if "joints" in data else "missing key 'joints'")
+        if len(joints_data) > MAX_JOINTS:
+            self.fail("joints", f"{len(joints_data)} joints; robodyn handles at most {MAX_JOINTS}")
 
         # joint variable names first: they must win over parameter symbols
         names = []
@@ -99,19 +117,33 @@ class _Parser:
             if not isinstance(jd, dict):
                 self.fail(entry, f"expected a mapping, got {_kind(jd)}")
             name = jd.get("name", f"q{k + 1}")
+            if isinstance(name, str) and len(name) > 64:
+                self.fail(f"{entry}: key 'name'", f"{excerpt(name)} is too long (at most 64)")
             if not is_valid_name(name):
-                self.fail(f"{entry}: key 'name'", f"{name!r} is not usable as a variable name")
+                why = (f"{name!r} is a function or constant of expressions"
+                       if isinstance(name, str) and name in RESERVED
+                       else f"{excerpt(name)} is not usable as a variable name (letters, digits "
+                       "and _, not starting with a digit or _, not a Python keyword)")
+                self.fail(f"{entry}: key 'name'", why)
             if name in names:
                 self.fail(f"{entry} ({name}): key 'name'", f"duplicate joint name {name!r}")
             names.append(name)
+        derived = {f"{m}{suffix}": (k, m) for k, m in enumerate(names) for suffix in ("_d", "_dd")}
+        for k, name in enumerate(names):
+            if name in derived:
+                other, base = derived[name]
+                kind = "velocity" if name == base + "_d" else "acceleration"
+                self.fail(f"joint {k + 1} ({name}): key 'name'",
+                          f"{name!r} is the {kind} of joint {other + 1} ({base}); rename the joint")
         self.symbols = {}
         for name in names:
             for suffix in ("", "_d", "_dd"):
                 self.symbols[name + suffix] = joint_symbol(name + suffix)
 
         convention = data.get("convention", "modified")
-        if convention not in CONVENTIONS:
-            self.fail("convention", f"unknown convention {convention!r} (use {' or '.join(CONVENTIONS)})")
+        if not isinstance(convention, str) or convention not in CONVENTIONS:
+            self.fail("convention", f"unknown convention {excerpt(convention)} "
+                      f"(use {' or '.join(CONVENTIONS)})")
         gravity = self.vector("gravity", data.get("gravity", [0, 0, "-g"]))
         joints = tuple(self.joint(k, names[k], jd) for k, jd in enumerate(joints_data))
         tool = self.tool(data["tool"]) if data.get("tool") is not None else None
@@ -119,6 +151,8 @@ class _Parser:
         name = data.get("name", Path(self.source).stem)
         if not isinstance(name, str):
             self.fail("name", f"expected text, got {_kind(name)}")
+        if len(name) > MAX_NAME:
+            self.fail("name", f"{len(name)} characters; at most {MAX_NAME}")
         robot = Robot(name=name, convention=convention, gravity=gravity, joints=joints,
                       tool=tool, values=values, source=self.source, symbols=dict(self.symbols))
         self.check_constant(robot)
@@ -129,6 +163,7 @@ class _Parser:
         if not isinstance(triangle, bool):
             self.fail("validate: key 'triangle_inequality'", "expected true or false")
         robot = dataclasses.replace(robot, validate=dict(checks))
+        self.check_values_used(robot)
         self.check_physical(robot)
         return robot
 
@@ -138,8 +173,9 @@ class _Parser:
         jtype = jd.get("type")
         if jtype is None:
             self.fail(f"{entry}: key 'type'", "missing (revolute or prismatic)")
-        if jtype not in JOINT_TYPES:
-            self.fail(f"{entry}: key 'type'", f"unknown joint type {jtype!r} (use revolute or prismatic)")
+        if not isinstance(jtype, str) or jtype not in JOINT_TYPES:
+            self.fail(f"{entry}: key 'type'", f"unknown joint type {excerpt(jtype)} "
+                      "(use revolute or prismatic)")
         dh = {key: self.scalar(f"{entry}: key '{key}'", jd.get(key, 0))
               for key in ("alpha", "a", "d", "theta", "offset")}
         own = "theta" if jtype == "revolute" else "d"
@@ -212,11 +248,14 @@ class _Parser:
             self.fail("values", f"expected a mapping of names to numbers, got {_kind(vd)}")
         out = {}
         for key, v in vd.items():
-            entry = f"values: key '{key}'"
+            entry = f"values: key {excerpt(key) if isinstance(key, str) else _kind(key)}"
             if not isinstance(key, str) or not key.isidentifier():
                 self.fail(entry, "not a symbol name")
             if key in self.symbols:
                 self.fail(entry, f"{key!r} is a joint variable, not a parameter")
+            if key in RESERVED:
+                self.fail(entry, f"{key!r} is a function or constant of expressions, "
+                          "not a parameter")
             e = self.scalar(entry, v)
             if e.free_symbols:
                 self.fail(entry, f"expected a number, got the expression {e}")
@@ -247,12 +286,34 @@ class _Parser:
             check("tool", list(robot.tool.xyz) + list(robot.tool.rpy))
 
     def check_reserved(self, robot: Robot) -> None:
-        """Parameters must not collide with the names the tool gives velocities."""
+        """Parameters must not collide with the names robodyn gives velocities, with the
+        function names it prints, or (keywords renamed `for` -> `for_`) with each other."""
+        import keyword
         taken = {s.name for s in robot.qd + robot.qdd}
-        for p in robot.parameters:
-            if p.name in taken:
-                self.fail("parameters", f"the name {p.name!r} is reserved for a joint velocity or "
+        params = {p.name for p in robot.parameters}
+        every = params | taken | {s.name for s in robot.q}
+        for name in sorted(params):
+            if name in taken:
+                self.fail("parameters", f"the name {name!r} is reserved for a joint velocity or "
                           "acceleration; rename the parameter")
+            if name in RESERVED:
+                self.fail("parameters", f"the name {name!r} is a function robodyn writes into "
+                          "its output; rename the parameter")
+            if keyword.iskeyword(name) and name + "_" in every:
+                self.fail("parameters", f"{name!r} is a Python keyword, written {name}_ in "
+                          f"JSON, and {name}_ is also a name of this robot; rename one")
+        if "E" in params and any(sp.sympify(e).has(sp.E) for e in robot.expressions()):
+            self.fail("parameters", "the parameter 'E' and Euler's number e (exp(1)) both "
+                      "appear; they would print alike: rename the parameter")
+
+    def check_values_used(self, robot: Robot) -> None:
+        """A value for a name the robot never uses is a typo (m3 for m2) or a stale entry."""
+        used = set(robot.parameters)
+        for sym in robot.values:
+            if sym not in used:
+                known = ", ".join(p.name for p in robot.parameters) or "none"
+                self.fail(f"values: key {sym.name!r}", f"the robot uses no parameter "
+                          f"{sym.name!r} (parameters: {known})")
 
     def check_physical(self, robot: Robot, overrides: dict | None = None) -> None:
         """Negative masses and impossible inertia tensors, where they are numbers.
@@ -275,7 +336,8 @@ class _Parser:
                 massless = m.is_number and float(m) == 0
                 problem = inertia_problem(inertia, triangle=triangle and not massless)
                 if problem:
-                    self.fail(f"{entry}: key 'link.inertia'", problem)
+                    hint = TRIANGLE_HINT if "triangle inequality" in problem else ""
+                    self.fail(f"{entry}: key 'link.inertia'", problem + hint)
             for key in ("viscous", "coulomb", "armature"):
                 val = getattr(jn, key)
                 if val.is_number and float(val) < 0:
@@ -310,4 +372,4 @@ def _kind(v: Any) -> str:
         return "a list"
     if v is None:
         return "nothing"
-    return f"{type(v).__name__} {v!r}"
+    return f"{type(v).__name__} {excerpt(v) if isinstance(v, str) else excerpt(str(v))}"

@@ -51,6 +51,7 @@ terminal (True/False force it).
 """
 from __future__ import annotations
 
+import math
 import sys
 import time
 from dataclasses import dataclass, field
@@ -349,6 +350,8 @@ def simulate(robot_or_numeric, controller=None, duration: float = 1.0, rate: flo
         if nz:
             out[2 * n:] = np.asarray(controller.state_derivative(t, y[:n], y[n:2 * n]),
                                      dtype=float).reshape(nz)
+        if not math.isfinite(sum(y.tolist()) + sum(out.tolist())):
+            _blown_up(t, y, out, names)         # the state overflowed: give up, say where
         progress_bar.update(t)
         return out
 
@@ -474,6 +477,19 @@ def simulate(robot_or_numeric, controller=None, duration: float = 1.0, rate: flo
         controller=getattr(controller, "name", type(controller).__name__),
         robot_name=kin.robot.name, method=method, nfev=nfev,
         wall_time=time.perf_counter() - wall0)
+
+
+def _blown_up(t, y, dy, names):
+    """NumericError naming the first non-finite (or overflowing) state or derivative."""
+    from ..numeric.base import NumericError
+    n = len(names)
+    labels = ([f"q_{m}" for m in names] + [f"qd_{m}" for m in names]
+              + [f"controller state {k + 1}" for k in range(len(y) - 2 * n)])
+    d_labels = [f"qd_{m}" for m in names] + [f"qdd_{m}" for m in names] + labels[2 * n:]
+    bad = next((labels[k] for k, v in enumerate(y) if not np.isfinite(v)), None)
+    bad = bad or next((d_labels[k] for k, v in enumerate(dy) if not np.isfinite(v)), "the state")
+    raise NumericError(f"the simulation blew up at t = {t:.6g} s: {bad} overflows double "
+                       "precision (initial velocities or torques too large?); giving up")
 
 
 def _inelastic_stop(plant, y, n, stopped):
