@@ -114,29 +114,41 @@ def parse_scalar(value, symbols: dict[str, sp.Symbol] | None = None) -> sp.Expr:
 
 
 def _rename_keywords(text: str) -> tuple[str, dict[str, str]]:
-    """Keywords (`lambda`) -> identifiers no other name of the text starts with."""
+    """Keywords (`lambda`) -> identifiers no other name of the text starts with; `^` ->
+    `**` as a token, so that it keeps the power's precedence (2^3 + x is 8 + x)."""
+    if "^" not in text and not any(keyword.iskeyword(w) for w in _words(text)):
+        return text, {}
     tokens = list(tokenize.generate_tokens(io.StringIO(text).readline))
     names = [t for t in tokens if t.type == tokenize.NAME]
-    if not any(keyword.iskeyword(t.string) for t in names):
-        return text, {}
     mark = "_kw"
     while any(t.string.startswith(mark) for t in names):
         mark += "_"
     out, pos, back = [], 0, {}
-    for t in names:                        # single line: columns are offsets
-        if keyword.iskeyword(t.string):
-            start, end = t.start[1], t.end[1]
-            out.append(text[pos:start])
-            placeholder = f"{mark}{t.string}"
-            back[placeholder] = t.string
-            out.append(placeholder)
-            pos = end
+    for t in tokens:                       # one line: columns are offsets
+        if t.type == tokenize.NAME and keyword.iskeyword(t.string):
+            new = f"{mark}{t.string}"
+            back[new] = t.string
+        elif t.type == tokenize.OP and t.string == "^":
+            new = "**"
+        else:
+            continue
+        out.append(text[pos:t.start[1]])
+        out.append(new)
+        pos = t.end[1]
     out.append(text[pos:])
     return "".join(out), back
 
 
-_BINARY = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/",
-           ast.Pow: "**", ast.BitXor: "^"}
+def _words(text: str):
+    word = []
+    for ch in text + " ":
+        if ch.isalnum() or ch == "_":
+            word.append(ch)
+        elif word:
+            yield "".join(word)
+            word = []
+
+
 _REFUSED = {
     ast.Attribute: "attribute access ('.')", ast.Subscript: "subscripts ('[...]')",
     ast.Lambda: "lambdas", ast.Compare: "comparisons", ast.BoolOp: "'and'/'or'",
@@ -170,7 +182,7 @@ class _Builder:
                 return self.chain(node, depth, (ast.Add, ast.Sub))
             if op in (ast.Mult, ast.Div):
                 return self.chain(node, depth, (ast.Mult, ast.Div))
-            if op in (ast.Pow, ast.BitXor):
+            if op is ast.Pow:
                 return self.power(self.build(node.left, depth + 1),
                                   self.build(node.right, depth + 1))
             raise ExpressionError(f"the operator {_binary_text(node.op)} is not allowed")
