@@ -30,6 +30,7 @@ class RobotFileError(ValueError):
     """A bad robot description. `str()` is the whole message a user sees."""
 
     def __init__(self, file: str, entry: str, problem: str):
+        problem = " ".join(str(problem).split())        # one line, whatever the input held
         self.file, self.entry, self.problem = file, entry, problem
         where = f"{file}: {entry}: " if entry else f"{file}: "
         super().__init__(where + problem)
@@ -62,7 +63,13 @@ def loads(text: str, source: str = "<string>") -> Robot:
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         at = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "YAML"
-        raise RobotFileError(source, at, f"invalid YAML: {getattr(exc, 'problem', exc)}") from None
+        if isinstance(exc, yaml.reader.ReaderError):
+            at = f"character {exc.position + 1}"
+            problem = f"{exc.reason} (#x{exc.character:04x})" if isinstance(
+                exc.character, int) else str(exc.reason)
+        else:
+            problem = str(getattr(exc, "problem", None) or exc)
+        raise RobotFileError(source, at, f"invalid YAML: {problem}") from None
     return from_dict(data, source=source)
 
 
