@@ -370,3 +370,35 @@ def test_file_too_large_names_the_file(tmp_path):
     assert p.returncode == 2, p.stderr
     assert f"cannot write {out}: File too large" in p.stderr
     assert os.listdir(tmp_path) == []
+
+
+# -- every JSON the CLI writes reads back, by the spec's rules, to the same numbers ------
+ODD_NAMES = """\
+gravity: [0, -g, 0]
+joints:
+  - {name: beta, type: revolute, link: {mass: E1, com: [I, 0, 0], inertia: [0.1, 0.1, N]}}
+  - {name: gamma, type: revolute, a: I, alpha: pi/2,
+     link: {mass: S, com: [Q, x0, 0], inertia: [zeta, zeta, lambda]}}
+  - {name: x1, type: prismatic, offset: x3,
+     link: {mass: for, com: [0, 0, x0], inertia: [0.1, 0.1, 0.1]}}
+values: {E1: 1.3, I: 0.7, N: 0.2, S: 0.9, Q: 0.4, x0: 0.25, zeta: 0.15, lambda: 0.3, g: 9.81,
+         x3: 0.1, for: 0.8}
+"""
+
+
+@pytest.mark.timeout(300)
+@pytest.mark.parametrize("source,method", [("rr_planar", "lagrange"),
+                                           ("rpp_cylindrical", "newton-euler"),
+                                           ("odd", "lagrange"), ("odd", "recursive")])
+def test_json_reads_back_to_the_same_numbers(cwd, capsys, source, method):
+    path = robot_file(cwd, ODD_NAMES) if source == "odd" else source
+    rc, out, err = run(capsys, "derive", path, "--method", method, "--json")
+    assert rc == 0, err
+    data = json.loads(out)
+    robot = robodyn.load(path)
+    n = robot.n
+    rng = np.random.default_rng(8)
+    q, qd, qdd = (list(rng.uniform(-1, 1, n)) for _ in range(3))
+    tau = evaluate_json(data, robot, q, qd, qdd)
+    np.testing.assert_allclose(tau, robot.numeric().inverse_dynamics(q, qd, qdd), rtol=1e-9,
+                               atol=1e-12)
