@@ -112,6 +112,10 @@ def test_expression_in_values_and_api_runs_nothing(cwd, capsys):
         robodyn.loads(rr(mass=f"'{TOUCH}'"))
     with pytest.raises(ExpressionError):
         parse_scalar(TOUCH)
+    with pytest.raises(ExpressionError):                # values given to the API as text
+        robodyn.load("rr_planar").subs({"m2": TOUCH})
+    with pytest.raises((ValueError, TypeError)):
+        robodyn.load("rr_planar").numeric({"m2": TOUCH})
     assert not (cwd / "x").exists()
 
 

@@ -138,7 +138,7 @@ class Robot:
             table.update({k: sp.sympify(v) for k, v in self.values.items()})
         for k, v in (values or {}).items():
             sym = self.symbol(k) if isinstance(k, str) else k
-            table[sym] = sp.sympify(v)
+            table[sym] = value_expr(v)
 
         def s(e):
             return sp.sympify(e).xreplace(table) if table else e
@@ -220,6 +220,20 @@ class Robot:
             body.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
         return (f"<p><b>{self.name}</b> ({self.convention} DH)</p>"
                 f"<table><tr>{head}</tr>{''.join(body)}</table>")
+
+
+def value_expr(v) -> sp.Expr:
+    """A value given for a parameter: a number, a SymPy expression, or text parsed by the
+    robot-file parser (never `sympify`, which would evaluate it)."""
+    import numbers
+    if isinstance(v, str):
+        from .expr import parse_scalar
+        return parse_scalar(v)
+    if isinstance(v, sp.Basic):
+        return v
+    if isinstance(v, numbers.Number) and not isinstance(v, bool):
+        return sp.sympify(v)
+    raise TypeError(f"a parameter value must be a number, got {type(v).__name__}")
 
 
 def joint_symbol(name: str) -> sp.Symbol:
