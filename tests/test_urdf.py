@@ -470,7 +470,7 @@ joints:
     type: prismatic
     theta: -pi/2
     offset: 0.30000000000000004
-    link: {mass: 2, com: [0, 0, 0], inertia: 0}
+    link: {mass: "null", com: [0, 0, 0], inertia: 0}
 tool: {xyz: [0, 0, 0.1], rpy: [0, 0, pi]}
 values: {l1: 0.4, l2: 0.3, m1: 1.5, Ix: -2.5, g: 9.81, tilt: 0.1, "null": 1.0}
 """
