@@ -21,10 +21,13 @@ def check_forward(qdd, D):
 
 def all_finite(a) -> bool:
     """Every entry finite; a sum first for small arrays (a quarter of isfinite's cost)."""
-    a = np.asarray(a)
-    if a.size <= 64 and a.dtype.kind == "f" and math.isfinite(sum(a.ravel().tolist())):
-        return True
-    return bool(np.all(np.isfinite(a)))
+    if type(a) is np.ndarray and a.ndim == 1 and a.size <= 64:
+        try:
+            if math.isfinite(sum(a.tolist())):     # one state: a Python sum is cheapest
+                return True
+        except TypeError:
+            pass
+    return bool(np.all(np.isfinite(np.asarray(a))))
 
 
 def _inputs_problem(names, arrays) -> str | None:
@@ -43,6 +46,10 @@ def _checked(kind: str, method):
     @functools.wraps(method)
     def wrapper(self, *args, **kwargs):
         result = method(self, *args, **kwargs)
+        # one state (the common call in loops): a Python sum of the few values is the
+        # cheapest test (~0.3 µs); batches: isfinite over the array
+        if getattr(result, "ndim", 0) == 1 and math.isfinite(sum(result.tolist())):
+            return result
         if all_finite(result):
             return result
         given = list(args) + [kwargs.get(n) for n in names[len(args):]]
