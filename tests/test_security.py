@@ -311,6 +311,15 @@ def test_singular_mass_matrix_is_an_error_on_every_route(cwd, capsys, route):
 
 
 @pytest.mark.timeout(60)
+@pytest.mark.parametrize("command", ["animate", "simulate"])
+def test_singular_mass_matrix_in_simulations(cwd, capsys, command):
+    out = cwd / ("a.gif" if command == "animate" else "d")
+    argv = ["--q", "0", "0"] if command == "animate" else ["--duration", "0.1"]
+    refused(capsys, cwd, command, "rr_planar", "--set", "m2=0", *argv, "-o", out,
+            needle="singular")
+
+
+@pytest.mark.timeout(60)
 def test_four_massless_links_forward_dynamics(cwd, capsys):
     joints = "".join(f"  - {{type: revolute, a: 1, link: {{mass: 0}}}}\n" for _ in range(4))
     path = robot_file(cwd, f"gravity: [0, 0, -9.81]\njoints:\n{joints}")

@@ -27,6 +27,9 @@ def main(argv: list[str] | None = None) -> int:
     except UserError as exc:
         print(f"robodyn: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except _user_facing_errors() as exc:      # a library's own report of bad input
+        print(f"robodyn: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     except BrokenPipeError:
         return 0
     except OSError as exc:                  # an output path that cannot be written
@@ -36,6 +39,15 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("robodyn: interrupted", file=sys.stderr)
         return 130
+
+
+def _user_facing_errors() -> tuple:
+    """Errors the library raises for bad input (files, expressions, numbers): a command
+    that forgot to translate one still exits 2 with its one-line message."""
+    from ..numeric.base import NumericError
+    from ..robot.expr import ExpressionError
+    from ..robot.parse import RobotFileError
+    return (NumericError, ExpressionError, RobotFileError)
 
 
 def build_parser() -> argparse.ArgumentParser:

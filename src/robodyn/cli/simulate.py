@@ -369,8 +369,11 @@ def cmd_animate(args) -> int:
         qs = quintic(q, to, args.duration).evaluate(t)[0]
     else:
         from ..sim.integrate import simulate
-        result = simulate(numeric, None, duration=args.duration,
-                          rate=(args.frames - 1) / args.duration, q0=q)
+        try:
+            result = simulate(numeric, None, duration=args.duration,
+                              rate=(args.frames - 1) / args.duration, q0=q)
+        except ValueError as exc:               # a singular D, a state that blew up
+            raise UserError(str(exc)) from None
         t, qs = result.t, result.q
     with staged_outputs(out.parent) as stage:
         animate(kin, t, qs, stage.path(out.name), frames=not args.no_frames,
