@@ -359,7 +359,7 @@ def test_codegen_failure_leaves_nothing(cwd, capsys, monkeypatch):
 def test_simulate_failure_leaves_no_csv(cwd, capsys, monkeypatch):
     import robodyn.sim.plots as plots
 
-    def broken(result, folder):
+    def broken(result, folder, **_):
         raise OSError(28, "No space left on device", str(Path(folder) / "positions.png"))
     monkeypatch.setattr(plots, "save_plots", broken)
     (cwd / "d").mkdir()

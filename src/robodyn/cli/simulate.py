@@ -274,7 +274,7 @@ def cmd_simulate(args) -> int:
     with outputs as stage:
         result.to_csv(stage.path("trajectory.csv"))
         if not args.no_plots:
-            save_plots(result, stage.dir)
+            save_plots(result, stage.dir, robot=robot)
         if args.animate:
             from ..sim.animate import animate
             animate(numeric.kinematics, result.t, result.q, stage.path("animation.gif"),
