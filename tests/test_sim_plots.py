@@ -56,7 +56,10 @@ def with_gravity(path: Path, gravity: str, tmp_path: Path):
     text = path.read_text(encoding="utf-8")
     line = next(ln for ln in text.splitlines() if ln.startswith("gravity:"))
     out = tmp_path / f"{path.stem}_{abs(hash(gravity))}.yaml"
-    out.write_text(text.replace(line, f"gravity: {gravity}"), encoding="utf-8")
+    text = text.replace(line, f"gravity: {gravity}")
+    if "g" not in gravity:                  # a value for a name no longer used is refused
+        text = "\n".join(ln for ln in text.splitlines() if not ln.strip().startswith("g:"))
+    out.write_text(text, encoding="utf-8")
     return robodyn.load(out)
 
 
