@@ -35,7 +35,7 @@ import robodyn
 from robodyn.codegen import compile_model, generate, sources
 from robodyn.codegen.algorithms import Options
 from robodyn.codegen.compile import CompiledDynamics, find_compiler
-from robodyn.codegen.codemodel import FUNCTIONS, trace_function
+from robodyn.codegen.codemodel import ALL_FUNCTIONS, FUNCTIONS, trace_function
 from robodyn.algorithms.trace import Graph, count_ops, evaluate
 from robodyn.numeric import NumericError, RecursiveNumeric
 from robodyn.robot.library import names as library_names
@@ -496,13 +496,13 @@ def run_cli(*args, expect=0):
 @pytest.mark.parametrize("lang,files", [
     ("c", ["rrp_scara_dynamics.h", "rrp_scara_dynamics.c"]),
     ("python", ["rrp_scara_dynamics.py"]),
-    ("octave", [f"rrp_scara_{f}.m" for f in FUNCTIONS]),
+    ("octave", [f"rrp_scara_{f}.m" for f in ALL_FUNCTIONS]),   # one file a function
     ("julia", ["rrp_scara_dynamics.jl"]),
 ])
 def test_cli_codegen_writes_files_and_prints_op_counts(tmp_path, lang, files):
     res = run_cli("codegen", "rrp_scara", "--lang", lang, "-o", str(tmp_path / "out"))
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == sorted(files)
-    for name in FUNCTIONS:
+    for name in ALL_FUNCTIONS:            # the derivatives and the regressor too
         assert name in res.stdout
     assert "flops" in res.stdout and "wrote" in res.stderr
 
