@@ -528,3 +528,32 @@ def _trig_mono_text(atoms: list[str], mono: tuple[int, ...]) -> str | None:
 
 def _join(items: list[str]) -> str:
     return " + ".join(items).replace("+ -", "- ") or "0"
+
+
+# -- a model's printed forms --------------------------------------------------------
+
+# above this many terms in D, C, N, G the cheap rule is used
+LARGE_MODEL_TERMS = 1500
+
+
+def model_terms(model) -> int:
+    if model.polys is None:
+        return 0
+    return sum(p.count() for m in model.polys.values() for row in m for p in row)
+
+
+def model_forms(model) -> dict | None:
+    """{"D", "C", "N", "G"}: SymPy matrices of the textbook forms (made once per model), or
+    None for a model without exact polynomials (the recursive form) or a large one."""
+    cached = model.__dict__.get("_textbook_forms")
+    if cached is not None or "_textbook_forms" in model.__dict__:
+        return cached
+    forms = None
+    if model.polys is not None and model_terms(model) <= LARGE_MODEL_TERMS:
+        group = model.robot.inertial_symbols
+        P = model.polys
+        conv = lambda m: sp.ImmutableMatrix([[poly_textbook(p, group) for p in row]  # noqa: E731
+                                             for row in m])
+        forms = {"D": conv(P["D"]), "C": conv(P["C"]), "N": conv(P["N"]), "G": conv(P["G"])}
+    model.__dict__["_textbook_forms"] = forms
+    return forms

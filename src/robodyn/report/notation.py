@@ -240,8 +240,34 @@ def printer_for(robot: Any = None) -> BookLatexPrinter:
 
 
 def latex(expr: Any, robot: Any = None) -> str:
-    """One expression or matrix in the book's notation (matrices as bmatrix)."""
-    return printer_for(robot).doprint(sp.sympify(expr) if not isinstance(expr, str) else expr)
+    """One expression or matrix in the book's notation (matrices as bmatrix); with a robot,
+    trigonometric polynomials in the book's product form (cθ1 cθ23, s²θ2)."""
+    if isinstance(expr, str):
+        return printer_for(robot).doprint(expr)
+    return printer_for(robot).doprint(book(expr, robot))
+
+
+_BOOK: dict = {}
+
+
+def book(expr: Any, robot: Any = None):
+    """`expr` (or each entry of a matrix) in the textbook form, when it has sines or cosines
+    of the robot's angles; anything else as it is. Cached: reports print entries repeatedly."""
+    if robot is None:
+        return sp.sympify(expr)
+    if isinstance(expr, sp.MatrixBase):
+        return sp.ImmutableMatrix(expr.shape[0], expr.shape[1], [book(e, robot) for e in expr])
+    e = sp.sympify(expr)
+    if not isinstance(e, sp.Expr) or not e.has(sp.sin, sp.cos):
+        return e
+    key = (e, id(robot))
+    hit = _BOOK.get(key)
+    if hit is None or hit[0] is not robot:
+        from ..derive.textbook import textbook_form
+        if len(_BOOK) > 5000:
+            _BOOK.clear()
+        hit = _BOOK[key] = (robot, textbook_form(e, robot=robot))
+    return hit[1]
 
 
 # -- the book's symbols for each recorded step --------------------------------
@@ -334,7 +360,7 @@ def visible_width(tex: str) -> int:
 
 def signed_terms(expr: sp.Expr, robot: Any = None) -> list[str]:
     """An expression as its printed terms, each starting with '+ ' or '- '."""
-    expr = sp.sympify(expr)
+    expr = book(expr, robot)
     if expr == 0:
         return []
     printer = printer_for(robot)
@@ -387,7 +413,8 @@ def velocity_monomials(expr: sp.Expr, robot: Any) -> list[tuple[tuple[int, ...],
     group = getattr(robot, "inertial_symbols", ())
     out = []
     for key in sorted(groups, key=lambda k: (len(k), k)):
-        c = compact(groups[key], group)
+        c = groups[key]
+        c = book(c, robot) if c.has(sp.sin, sp.cos) else compact(c, group)
         if c != 0:
             out.append((key, c))
     return out
@@ -453,7 +480,8 @@ def aligned(rows: Sequence[tuple[str, str]]) -> str:
 def torque_rows(model, i: int, width: int = 60) -> list[tuple[str, str]]:
     """τ_i (0-based i) as aligned rows, broken between terms."""
     robot = model.robot
-    terms = torque_terms(model.D, model.C, model.G, model.b, i, robot)
+    D, C, G = _forms(model)
+    terms = torque_terms(D, C, G, model.b, i, robot)
     rows = join_rows(terms, width)
     out = [(r"\tau_{%d}" % (i + 1), rows[0])]
     out += [("", r) for r in rows[1:]]
@@ -507,12 +535,22 @@ def named_rows(lhs: str, m, robot: Any, entry, symmetric: bool = False,
     return rows
 
 
+def _forms(model):
+    """D, C, G of a model in the textbook form (from its exact polynomials when it has them)."""
+    from ..derive.textbook import model_forms
+    forms = model_forms(model)
+    if forms is None:
+        return model.D, model.C, model.G
+    return forms["D"], forms["C"], forms["G"]
+
+
 def model_latex(model, torques: bool = True) -> str:
     """D, C, G (and b when there is friction) and each τ_i, as one aligned block."""
     robot = model.robot
-    rows = named_rows("D(q)", model.D, robot, lambda r, c: "D_{%d%d}" % (r + 1, c + 1), True)
-    rows += named_rows(r"C(q,\dot{q})", model.C, robot, lambda r, c: "C_{%d}" % (r + 1))
-    rows += named_rows("G(q)", model.G, robot, lambda r, c: "G_{%d}" % (r + 1))
+    D, C, G = _forms(model)
+    rows = named_rows("D(q)", D, robot, lambda r, c: "D_{%d%d}" % (r + 1, c + 1), True)
+    rows += named_rows(r"C(q,\dot{q})", C, robot, lambda r, c: "C_{%d}" % (r + 1))
+    rows += named_rows("G(q)", G, robot, lambda r, c: "G_{%d}" % (r + 1))
     if any(x != 0 for x in model.b):
         rows += named_rows(r"b(\dot{q})", model.b, robot, lambda r, c: "b_{%d}" % (r + 1))
     if torques:

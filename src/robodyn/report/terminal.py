@@ -4,7 +4,7 @@ from __future__ import annotations
 
 
 def model_text(model) -> str:
-    """D (upper triangle), C, G and b, one entry a line; subexpressions first if any.
+    """D (upper triangle), C, G, b and τ, one entry a line; subexpressions first if any.
 
     Written from the JSON strings, which large models make straight from their
     exact polynomials (building SymPy trees of 10^4 terms would take seconds).
@@ -27,4 +27,6 @@ def model_text(model) -> str:
     if any(b != "0" for b in data["friction"]):
         lines.append("")
         lines += [f"b{i + 1} = {b}" for i, b in enumerate(data["friction"])]
+    lines.append("")
+    lines += [f"tau{i + 1} = {t}" for i, t in enumerate(data["tau"])]
     return "\n".join(lines)
