@@ -488,7 +488,7 @@ def torque_rows(model, i: int, width: int = 60) -> list[tuple[str, str]]:
     return out
 
 
-WIDE = 72     # characters shown (with the left-hand side): wider matrices get named elements
+WIDE = 66     # characters shown (with the left-hand side): wider matrices get named elements
 
 
 def matrix_width(m, robot: Any = None) -> int:

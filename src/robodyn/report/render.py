@@ -26,6 +26,7 @@ import sympy as sp
 from . import lang as _lang
 from .elements import Block, Heading, Math, Para, Table
 from .html import to_html
+from .layout import WIDTH, fit
 from .latex import to_latex
 from .markdown import to_markdown
 from .notation import (aligned, element_rows, index_fields, join_rows, latex, model_latex,
@@ -204,10 +205,21 @@ def generic(ctx: Context, step) -> list[Block]:
 
 # -- kinematics -------------------------------------------------------------------
 
+def _matrix(ctx, lhs: str, m, name, symmetric: bool = False) -> list[Block]:
+    """lhs = m on one line when it fits; else with named elements, listed below.
+
+    `name(r, c)` (0-based) names an element; `lhs` may be a chain (X = Y Z)."""
+    return _named(ctx, lhs, m, name, symmetric=symmetric, elements=True)
+
+
+def _fits(ctx, tex: str) -> bool:
+    return visible_width(tex) <= WIDTH
+
 @renders("link_transform")
 def _link_transform(ctx, step):
     i = step.index[0]
-    return ctx.lead(step) + [Math(r"{}^{%d}_{%d}T = %s" % (i - 1, i, ctx.tex(step.value)))]
+    return ctx.lead(step) + _matrix(ctx, r"{}^{%d}_{%d}T" % (i - 1, i), step.value,
+                                    lambda r, c: r"{}^{%d}_{%d}T_{%d%d}" % (i - 1, i, r + 1, c + 1))
 
 
 @renders("base_transform")
@@ -215,15 +227,17 @@ def _base_transform(ctx, step):
     i = step.index[0]
     if i == 1:      # the first link transform itself
         return []
-    return ctx.lead(step) + [Math(r"{}^{0}_{%d}T = {}^{0}_{%d}T \; {}^{%d}_{%d}T = %s"
-                                  % (i, i - 1, i - 1, i, ctx.tex(step.value)))]
+    return ctx.lead(step) + _matrix(
+        ctx, r"{}^{0}_{%d}T = {}^{0}_{%d}T \; {}^{%d}_{%d}T" % (i, i - 1, i - 1, i), step.value,
+        lambda r, c: r"{}^{0}_{%d}T_{%d%d}" % (i, r + 1, c + 1))
 
 
 @renders("tool_transform")
 def _tool_transform(ctx, step):
     n = step.index[0] if step.index else ctx.robot.n
-    return ctx.lead(step) + [Math(r"{}^{0}_{\text{tool}}T = {}^{0}_{%d}T \; {}^{%d}_{\text{tool}}T"
-                                  r" = %s" % (n, n, ctx.tex(step.value)))]
+    return ctx.lead(step) + _matrix(
+        ctx, r"{}^{0}_{\text{tool}}T = {}^{0}_{%d}T \; {}^{%d}_{\text{tool}}T" % (n, n),
+        step.value, lambda r, c: r"{}^{0}_{\text{tool}}T_{%d%d}" % (r + 1, c + 1))
 
 
 # -- links ------------------------------------------------------------------------
@@ -255,9 +269,16 @@ def _inertia_base(ctx, step):
     im = ctx.step("inertia_com", i)
     r = _rotation(ctx, i)
     if im is not None and r is not None and not _zero(im.value):
-        rows.append(r"&= %s %s %s" % (ctx.tex(r), ctx.tex(im.value), ctx.tex(r.T)))
-    rows.append(r"&= %s" % ctx.tex(step.value))
-    return ctx.lead(step) + [Math(r"\begin{aligned} " + r" \\ ".join(rows) + r" \end{aligned}")]
+        product = r"&= %s %s %s" % (ctx.tex(r), ctx.tex(im.value), ctx.tex(r.T))
+        if _fits(ctx, product):      # the product written out, where the page holds it
+            rows.append(product)
+    value = r"&= %s" % ctx.tex(step.value)
+    if _fits(ctx, value):
+        rows.append(value)
+        return ctx.lead(step) + [Math(r"\begin{aligned} " + r" \\ ".join(rows) + r" \end{aligned}")]
+    return ctx.lead(step) + [Math(r"I_{%d} = %s" % (i, formula))] + _matrix(
+        ctx, r"I_{%d}" % i, step.value, lambda r, c: r"I^{%d}_{%d%d}" % (i, r + 1, c + 1),
+        symmetric=True)
 
 
 @renders("com_base")
@@ -266,7 +287,9 @@ def _com_base(ctx, step):
     rows = [r"h_{%d} &= {}^{0}_{%d}T \, \Delta h_{%d}" % (i, i, i)]
     t, dh = ctx.step("base_transform", i), ctx.step("com_local", i)
     if t is not None and dh is not None:
-        rows.append(r"&= %s %s" % (ctx.tex(t.value), ctx.tex(dh.value)))
+        product = r"&= %s %s" % (ctx.tex(t.value), ctx.tex(dh.value))
+        if _fits(ctx, product):
+            rows.append(product)
     rows.append(r"&= %s" % ctx.tex(step.value))
     return ctx.lead(step) + [Math(r"\begin{aligned} " + r" \\ ".join(rows) + r" \end{aligned}")]
 
@@ -291,11 +314,22 @@ def _joint_axis(ctx, step):
 def _jacobian(ctx, step):
     i = step.index[0]
     out = ctx.lead(step)
-    out.append(Math(r"J_{%d} = \begin{bmatrix} A_{%d} \\ B_{%d} \end{bmatrix} = %s"
-                    % (i, i, i, ctx.tex(step.value))))
+    full = r"J_{%d} = \begin{bmatrix} A_{%d} \\ B_{%d} \end{bmatrix} = %s" % (
+        i, i, i, ctx.tex(step.value))
+    if _fits(ctx, full) or "A" not in step.parts:
+        out.append(Math(full))
+    else:
+        out.append(Math(r"J_{%d} = \begin{bmatrix} A_{%d} \\ B_{%d} \end{bmatrix}" % (i, i, i)))
     if "A" in step.parts and "B" in step.parts:
-        out.append(Math(r"A_{%d} = %s \qquad B_{%d} = %s"
-                        % (i, ctx.tex(step.parts["A"]), i, ctx.tex(step.parts["B"]))))
+        both = r"A_{%d} = %s \qquad B_{%d} = %s" % (i, ctx.tex(step.parts["A"]), i,
+                                                     ctx.tex(step.parts["B"]))
+        if _fits(ctx, both):
+            out.append(Math(both))
+        else:       # the book's A^j_{ki}: element (k, i) of link j's block
+            out += _matrix(ctx, r"A_{%d}" % i, step.parts["A"],
+                           lambda r, c: r"A^{%d}_{%d%d}" % (i, r + 1, c + 1))
+            out += _matrix(ctx, r"B_{%d}" % i, step.parts["B"],
+                           lambda r, c: r"B^{%d}_{%d%d}" % (i, r + 1, c + 1))
     return out
 
 
@@ -304,7 +338,9 @@ def _mass_share(ctx, step):
     i = step.index[0]
     m = ctx.tex(ctx.robot.joints[i - 1].link.mass)
     formula = r"%s A_{%d}^{T} A_{%d} + B_{%d}^{T} I_{%d} B_{%d}" % (m, i, i, i, i, i)
-    return ctx.lead(step) + [Math(r"D(%s) = %s = %s" % (ctx.q(i), formula, ctx.tex(step.value)))]
+    return ctx.lead(step) + _matrix(ctx, r"D(%s) = %s" % (ctx.q(i), formula), step.value,
+                                    lambda r, c: r"D_{%d%d}(%s)" % (r + 1, c + 1, ctx.q(i)),
+                                    symmetric=True)
 
 
 # -- mass matrix ------------------------------------------------------------------
@@ -639,6 +675,8 @@ def blocks(model, lang: str = "en") -> list[Block]:
         out.append(Para(ctx.word("summary_text")))
         out.append(Math(r"\tau = D(q) \ddot{q} + C(q,\dot{q}) + G(q) + b(\dot{q})"))
         out.append(Math(model_latex(model, torques=False)))
+    # long sums broken over aligned rows: every format's page is about 80 characters wide
+    out = [Math(fit(b.tex)) if isinstance(b, Math) else b for b in out]
     source = getattr(robot, "source", None)
     if source:
         out.append(Para(ctx.word("generated", source=_safe(Path(str(source)).name)),
