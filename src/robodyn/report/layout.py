@@ -11,7 +11,19 @@ from __future__ import annotations
 
 import re
 
-from .notation import visible_width
+from .notation import visible_width as _flat_width
+
+
+_MATRIX = re.compile(r"\\begin\{bmatrix\}(.*?)\\end\{bmatrix\}", re.S)
+
+
+def visible_width(tex: str) -> int:
+    """Characters shown on the widest line: a matrix counts as its widest row."""
+    def row_width(m):
+        rows = m.group(1).split(r"\\")
+        w = max(sum(_flat_width(c) + 2 for c in r.split("&")) for r in rows)
+        return "x" * w
+    return _flat_width(_MATRIX.sub(row_width, tex))
 
 # characters shown per row: an A4 page with 2 cm margins at 11 pt holds about 80, a
 # 1000 px window about 100; the estimate (visible_width) is rough, hence the margin

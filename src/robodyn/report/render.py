@@ -273,12 +273,13 @@ def _inertia_base(ctx, step):
         if _fits(ctx, product):      # the product written out, where the page holds it
             rows.append(product)
     value = r"&= %s" % ctx.tex(step.value)
-    if _fits(ctx, value):
-        rows.append(value)
-        return ctx.lead(step) + [Math(r"\begin{aligned} " + r" \\ ".join(rows) + r" \end{aligned}")]
-    return ctx.lead(step) + [Math(r"I_{%d} = %s" % (i, formula))] + _matrix(
-        ctx, r"I_{%d}" % i, step.value, lambda r, c: r"I^{%d}_{%d%d}" % (i, r + 1, c + 1),
-        symmetric=True)
+    named = named_rows(r"I_{%d}" % i, step.value, ctx.robot,
+                       lambda r, c: r"I^{%d}_{%d%d}" % (i, r + 1, c + 1), symmetric=True)
+    rows.append(value if len(named) == 1 else r"&= %s" % named[0][1])
+    out = ctx.lead(step) + [Math(r"\begin{aligned} " + r" \\ ".join(rows) + r" \end{aligned}")]
+    if len(named) > 1:
+        out.append(Math(aligned(named[1:])))
+    return out
 
 
 @renders("com_base")
