@@ -63,7 +63,10 @@ def cmd_eval(args) -> int:
         result = num.evaluate(q, qd, qdd)
     except NumericError as exc:
         raise UserError(str(exc)) from None
-    out = {k: np.asarray(v).tolist() for k, v in result.items()}
+    # round-off of exact cancellations (7e-15 where the model has 0) snapped to 0, relative
+    # to each row's largest entry; every number stays within 1e-13 of that entry's size
+    out = {k: (np.asarray(v) if k in ("q", "qd") else snap(np.asarray(v), JSON_SNAP)).tolist()
+           for k, v in result.items()}
     if tau is not None:
         out["tau"] = tau.tolist()
     out["route"] = route
@@ -89,16 +92,35 @@ def numeric_model(robot, route: str, values: dict):
     return RecursiveNumeric(robot, values)
 
 
+JSON_SNAP = 1e-13     # relative to the row: far below any physical digit, far above round-off
+TEXT_SNAP = 1e-12     # the text shows 6 digits: snapping changes nothing it would show but -0, 7e-15
+
+
+def snap(a: np.ndarray, rel: float) -> np.ndarray:
+    """Entries below `rel` times their row's largest magnitude set to 0 (and -0 to 0)."""
+    a = np.array(a, dtype=float)
+    if a.ndim == 0 or a.size == 0:
+        return a + 0.0
+    scale = np.max(np.abs(a), axis=-1, keepdims=True)
+    a = np.where(np.abs(a) <= rel * scale, 0.0, a)
+    return a + 0.0                                  # -0.0 + 0.0 is 0.0
+
+
+def _number(x: float) -> str:
+    """6 significant digits, as a person writes them: 0.108, 12.5, -3, 1.2e-05; no -0."""
+    return "0" if x == 0 else f"{x:.6g}"
+
+
 def eval_text(robot, out: dict) -> str:
     names = [j.name for j in robot.joints]
-    fmt = lambda v: "  ".join(f"{x: .6g}" for x in v)  # noqa: E731
+    row = lambda v, rel=TEXT_SNAP: "".join(f"{_number(x):>14}" for x in snap(v, rel))  # noqa: E731
     lines = [f"{robot.name}  (route: {out['route']})",
-             f"{'':10}{'  '.join(f'{n:>12}' for n in names)}"]
+             f"{'':10}" + "".join(f"{n:>14}" for n in names)]
     for key in ("q", "qd", "qdd", "tau", "C", "G", "friction", "tau_force"):
-        if key in out:
-            lines.append(f"{key:>10}  " + "  ".join(f"{x:12.6g}" for x in out[key]))
+        if key in out:      # the given positions and velocities are shown as given
+            lines.append(f"{key:>10}" + row(out[key], 0.0 if key in ("q", "qd") else TEXT_SNAP))
     lines.append("D =")
-    lines += ["    " + fmt(row) for row in out["D"]]
+    lines += [f"{'':10}" + row(r) for r in out["D"]]
     return "\n".join(lines)
 
 

@@ -182,9 +182,26 @@ class BookLatexPrinter(LatexPrinter):
             return 6
         return 5
 
+    def _print_Float(self, expr):
+        """Numbers as a person writes them: 0.108, 9.81, 2 (12 significant digits at most)."""
+        x = float(expr)
+        if x == int(x) and abs(x) < 1e15:
+            return str(int(x))
+        text = "%.12g" % x
+        if "e" in text:
+            mant, exp = text.split("e")
+            return r"%s \cdot 10^{%d}" % (mant, int(exp))
+        return text
+
     @staticmethod
     def _natural(f) -> tuple:
         base = f.base if f.is_Pow else f
+        if isinstance(base, (sp.sin, sp.cos)):
+            # cθ1 cθ23: by the angles' indices, then cosine before sine
+            names = sorted(s.name for s in base.args[0].free_symbols)
+            keys = [tuple(int(p) if p.isdigit() else p for p in re.split(r"(\d+)", n))
+                    for n in names]
+            return (min(keys) if keys else (), len(keys), isinstance(base, sp.sin))
         name = base.name if base.is_Symbol else sp.srepr(base)
         parts = re.split(r"(\d+)", name)
         return tuple(int(p) if p.isdigit() else p for p in parts)
