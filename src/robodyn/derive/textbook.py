@@ -315,15 +315,27 @@ def _smallest(ctx: Context, terms, chain, bases, factor: bool) -> sp.Expr:
             if any(poly is d for d in done):
                 continue
             done.append(poly)
-            best += [(f, sym) for f in _factored(ctx, poly, sym)]
-            if len(done) == 2:
+            if len(poly) >= 3:        # fewer terms: factor_terms has said it all
+                best += [(f, sym) for f in _factored(ctx, poly, sym)]
+            if len(done) == 1:
                 break
     e, sym = min(best, key=lambda t: _size(t[0]))
     return e.xreplace(sym.back)
 
 
+def _ops(e) -> int:
+    """Operations in an expression, as sympy.count_ops counts them near enough (additions,
+    multiplications, powers, functions) at a fraction of its cost."""
+    if e.is_Atom:
+        return 1 if (e.is_Number and e.is_negative) else 0
+    n = sum(_ops(a) for a in e.args)
+    if e.is_Add or e.is_Mul:
+        return n + len(e.args) - 1
+    return n + 1
+
+
 def _size(e: sp.Expr):
-    return (sp.count_ops(e), len(str(e)))
+    return (_ops(e), len(e.args))
 
 
 def poly_textbook(p: TrigPoly, group: Iterable[sp.Symbol] = (), factor: bool = True,
@@ -336,6 +348,20 @@ def poly_textbook(p: TrigPoly, group: Iterable[sp.Symbol] = (), factor: bool = T
     ctx = p.ctx
     if not p.terms:
         return sp.S.Zero
+    key = (frozenset(p.terms.items()), ctx.angles, tuple(ctx.gens), tuple(group), factor)
+    hit = _CACHE.get(key)
+    if hit is None:
+        if len(_CACHE) > 20_000:
+            _CACHE.clear()
+        hit = _CACHE[key] = _poly_textbook(p, group, factor, tries)
+    return hit
+
+
+_CACHE: dict = {}
+
+
+def _poly_textbook(p: TrigPoly, group, factor: bool, tries: int) -> sp.Expr:
+    ctx = p.ctx
     group_idx = {ctx.gen_index[g] for g in group if g in ctx.gen_index}
     chain = _chain(ctx)
     parts = []
