@@ -408,3 +408,118 @@ def test_recursive_form_report_other_formats(panda_recursive):
     assert time.perf_counter() - start < 10
     assert "\\section{Ortak alt ifadeler}" in tex and tex.rstrip().endswith("\\end{document}")
     assert "<h2>Shared subexpressions</h2>" in page
+
+
+# -- reports that fit the page: every shipped model and two spatial arms --------------
+
+SPATIAL = {
+    "elbow": """
+name: 3R elbow arm
+convention: modified
+gravity: [0, 0, -g]
+joints:
+  - {name: theta1, type: revolute, link: {mass: m1, inertia: {xx: Ixx1, yy: Iyy1, zz: Izz1}}}
+  - name: theta2
+    type: revolute
+    alpha: pi/2
+    link: {mass: m2, com: [lc2, 0, 0], inertia: {xx: Ixx2, yy: Iyy2, zz: Izz2}}
+  - name: theta3
+    type: revolute
+    a: L2
+    link: {mass: m3, com: [lc3, 0, 0], inertia: {xx: Ixx3, yy: Iyy3, zz: Izz3}}
+""",
+    "stanford_rrp": """
+name: Stanford-type RRP arm
+convention: modified
+gravity: [0, 0, -g]
+joints:
+  - {name: theta1, type: revolute, link: {mass: m1, inertia: {xx: Ixx1, yy: Iyy1, zz: Izz1}}}
+  - name: theta2
+    type: revolute
+    alpha: -pi/2
+    d: d2
+    link: {mass: m2, inertia: {xx: Ixx2, yy: Iyy2, zz: Izz2}}
+  - name: d3
+    type: prismatic
+    alpha: pi/2
+    link: {mass: m3, com: [0, 0, -lc3], inertia: {xx: Ixx3, yy: Iyy3, zz: Izz3}}
+""",
+}
+SHIPPED = ("rr_planar", "rpp_cylindrical", "rrp_scara", "puma560", "stanford", "ur5",
+           "ur5_urdf", "panda")
+_DERIVED: dict = {}
+
+
+def _model(name, tmp_path_factory):
+    if name not in _DERIVED:
+        if name in SPATIAL:
+            path = tmp_path_factory.mktemp("arm") / f"{name}.yaml"
+            path.write_text(SPATIAL[name])
+            robot = robodyn.load(str(path))
+        else:
+            robot = robodyn.load(name)
+        # what `robodyn report` does: the book's steps up to 3 joints, the recursion beyond
+        _DERIVED[name] = robot.derive(method="lagrange" if robot.n <= 3 else "recursive")
+    return _DERIVED[name]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("lang", ["en", "tr"])
+@pytest.mark.parametrize("name", SHIPPED + tuple(SPATIAL))
+def test_latex_fits_the_page(tmp_path_factory, tmp_path, name, lang):
+    """No overfull box, no display shrunk to the line width, vector fonts only."""
+    exe = _pdflatex()
+    tex = render(_model(name, tmp_path_factory), lang, "tex")
+    src = tmp_path / "report.tex"
+    src.write_text(tex, encoding="utf-8")
+    run = subprocess.run([exe, "-interaction=nonstopmode", "-halt-on-error", "-no-shell-escape",
+                          src.name], cwd=tmp_path, capture_output=True, timeout=300)
+    log = (tmp_path / "report.log").read_text(encoding="latin-1")
+    assert run.returncode == 0, log[-3000:]
+    assert "Overfull" not in log, re.findall(r"Overfull.*", log)[:5]
+    assert "display shrunk" not in log, re.findall(r"robodyn: display shrunk.*", log)[:5]
+    # fonts embedded as Type 1 outlines (.pfb), none as bitmaps (.pk, PDF Type 3)
+    fonts = " ".join(log.split("\n")).replace(" ", "")
+    assert ".pfb>" in fonts and not re.search(r"\.\d+pk>", fonts)
+
+
+def _browser(tmp_path):
+    """Debian's chromium, headless, through Selenium and the system chromedriver."""
+    import os
+    import shutil
+    require(("chromium",), "ROBODYN_ALLOW_NO_BROWSER", "chromium chromium-driver")
+    os.environ["SE_AVOID_STATS"] = "true"
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+    options = webdriver.ChromeOptions()
+    options.binary_location = shutil.which("chromium")
+    profile = tmp_path / "profile"
+    profile.mkdir()
+    for arg in ("--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                "--disable-component-update", "--disable-sync", "--no-first-run",
+                f"--user-data-dir={profile}"):
+        options.add_argument(arg)
+    return webdriver.Chrome(service=Service(shutil.which("chromedriver")), options=options)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["elbow", "stanford_rrp", "rrp_scara", "puma560"])
+def test_html_fits_a_1000px_window(tmp_path_factory, tmp_path, name):
+    page = tmp_path / f"{name}.html"
+    page.write_text(render(_model(name, tmp_path_factory), "en", "html"), encoding="utf-8")
+    driver = _browser(tmp_path)
+    try:
+        driver.set_window_size(1000, 900)
+        driver.get(page.as_uri())
+        width, client = driver.execute_script(
+            "return [document.documentElement.scrollWidth, document.documentElement.clientWidth]")
+        # a formula box that scrolls inside itself counts too
+        wide = driver.execute_script(
+            "return Array.from(document.querySelectorAll('div.math, table'))"
+            ".filter(e => e.scrollWidth > e.clientWidth + 1)"
+            ".map(e => [e.scrollWidth, e.clientWidth, e.textContent.slice(0, 60)])")
+        driver.save_screenshot(str(tmp_path / f"{name}.png"))
+    finally:
+        driver.quit()
+    assert width <= client, (width, client)
+    assert not wide, wide[:3]

@@ -29,7 +29,7 @@ def _tex_preamble(L, title: str) -> str:
         "\\documentclass[a4paper,11pt]{article}\n"
         "\\usepackage[utf8]{inputenc}\n"
         "\\usepackage[T1]{fontenc}\n"
-        "\\IfFileExists{lmodern.sty}{\\usepackage{lmodern}}{}\n"
+        "\\usepackage{lmodern}\n"      # vector (Type 1) fonts, not bitmap Type 3
         + babel +
         "\\usepackage{amsmath}\n"
         "\\usepackage{amssymb}\n"
