@@ -388,13 +388,17 @@ def test_recursive_form_report(panda_recursive, lang):
         assert f"… ve {n - 30} alt ifade daha." in md
     assert "**subexpressions.**" not in md and "\n3523\n" not in md
     # the first 30 listed, then a continuation mark; no more
+    # numbered afresh in order, without the gaps of the subexpressions the model dropped
     listed = re.findall(r"(x_\{\d+\}) &= ", md)
-    first = [latex(s) for s, _ in model.subexpressions[:30]]
-    assert listed[:30] == first
-    assert latex(model.subexpressions[30][0]) + " &=" not in md
+    assert listed[:30] == ["x_{%d}" % k for k in range(1, 31)]
+    assert "x_{31} &=" not in md
     assert r"\vdots" in md
-    # the final matrices in terms of the subexpressions
-    assert r"D(q) = \begin{bmatrix}" + latex(model.D[0, 0]) in md
+    # the final matrices in terms of the subexpressions, under their shown names
+    shown = {s: sp.Symbol("x%d" % (k + 1)) for k, (s, _) in enumerate(model.subexpressions)}
+    assert r"D(q) = \begin{bmatrix}" + latex(model.D[0, 0].xreplace(shown)) in md
+    # a 7-joint arm expanded is too large to read: the report says so
+    assert ("recursive form above is the model" if lang == "en" else
+            "model yukarıdaki özyinelemeli biçimdir") in " ".join(md.split())
     assert r"\tau_{7} &=" in md
     for text in LAGRANGE_ONLY:
         assert text not in md, text

@@ -63,6 +63,10 @@ def cmd_report(args) -> int:
         # would run to megabytes (and minutes): the recursive form reads as the recursion
         from ..derive import AUTO_LAGRANGE_MAX_JOINTS
         method = "lagrange" if robot.n <= AUTO_LAGRANGE_MAX_JOINTS else "recursive"
+    elif method in ("lagrange", "newton-euler") and robot.n > 3:
+        print(f"robodyn: note: {method} on {robot.n} joints expands every entry (thousands of "
+              "terms each; this takes a while and the report is long); --method auto shows "
+              "the recursive form and the closed forms small enough to read", file=sys.stderr)
     model = derive_model(robot, method)
     text = render(model, lang=args.lang, fmt=args.format)
     if not args.output:

@@ -255,10 +255,11 @@ def _collected(ctx: Context, poly: dict, sym: _Symbols) -> list[sp.Expr]:
         by_trig[mono].append(_to_sympy_number(c) * _mono_expr(ctx, rest))
         by_rest[rest].append(_to_sympy_number(c) * sym.mono(mono))
     out = [sp.Add(*[sp.factor_terms(sp.Add(*cs)) * sym.mono(m) for m, cs in by_trig.items()])]
-    if len(by_rest) > 1:
+    if len(by_rest) > 1 or len(by_trig) > 1:
         out.append(sp.Add(*[_mono_expr(ctx, rest) * sp.factor_terms(sp.Add(*ts))
                             for rest, ts in by_rest.items()]))
-    return out
+    # factors every term shares, pulled out: g (l1 cθ1 + l2 cθ12)
+    return out + [f for f in (sp.factor_terms(e) for e in out) if f not in out]
 
 
 def _factored(ctx: Context, poly: dict, sym: _Symbols) -> list[sp.Expr]:

@@ -85,12 +85,21 @@ def break_rhs(rhs: str, width: int = WIDTH, first: int | None = None) -> list[tu
     if not cands:
         return [("", rhs)]
     cuts, start, limit = [], 0, first or width
-    prev = None
+    fitting: list = []          # candidates after `start` that keep the row within the limit
     for pos, kind, lefts in cands + [(len(rhs), "", ())]:
-        if visible_width(rhs[start:pos]) > limit and prev is not None and prev[0] > start:
-            cuts.append(prev)
-            start, limit = prev[0] + 1, width
-        prev = (pos, kind, lefts)
+        if visible_width(rhs[start:pos]) > limit and fitting:
+            # the break least deep in brackets, the furthest of those, unless it is short
+            best = fitting[-1]
+            shallow = min(len(c[2]) for c in fitting)
+            for c in reversed(fitting):
+                if len(c[2]) == shallow:
+                    if visible_width(rhs[start:c[0]]) >= 0.5 * limit:
+                        best = c
+                    break
+            cuts.append(best)
+            start, limit = best[0] + 1, width
+            fitting = [c for c in fitting if c[0] > best[0]]
+        fitting.append((pos, kind, lefts))
     if not cuts:
         return [("", rhs)]
     # brackets that a break falls inside become fixed-size ones

@@ -33,6 +33,7 @@ _GREEK_UPPER = {"Gamma", "Delta", "Theta", "Lambda", "Xi", "Pi", "Sigma", "Upsil
                 "Psi", "Omega"}
 _NAME = re.compile(r"([A-Za-z]+?)(\d*)")
 _INERTIA = re.compile(r"I([xyz]{1,2})(\d*)")
+_INERTIA_FIRST = re.compile(r"I(\d+)([xyz]{1,2})")
 _INDEXED = re.compile(r"([A-Za-z]+?)(\d+)")
 
 
@@ -59,6 +60,12 @@ def name_latex(name: str) -> str:
     if m:
         axes, index = m.groups()
         return "I_{%s_{%s}}" % (axes, index) if index else "I_{%s}" % axes
+    m = _INERTIA_FIRST.fullmatch(name)         # I6zz (Corke's names): I_{zz_{6}}
+    if m:
+        return "I_{%s_{%s}}" % (m.group(2), m.group(1))
+    m = re.fullmatch(r"([a-z])(\d+)([a-z]+)", name)      # r6z, r2x: r_{6z}
+    if m:
+        return "%s_{%s%s}" % m.groups()
     m = _NAME.fullmatch(name)
     if m is None:
         return r"\mathrm{%s}" % name.replace("_", r"\_")
@@ -104,7 +111,11 @@ class BookLatexPrinter(LatexPrinter):
 
     # -- symbols -----------------------------------------------------------
     def _print_Symbol(self, expr, style="plain"):
-        return symbol_name_latex(expr.name)
+        # a report may number the subexpressions it shows afresh (x_1, x_2, … without gaps)
+        name = self.renames.get(expr, expr.name) if self.renames else expr.name
+        return symbol_name_latex(name)
+
+    renames: dict = {}
 
     # -- the book's c\theta_{12} ---------------------------------------------
     def _joint_angle(self, arg) -> str | None:

@@ -641,7 +641,22 @@ def _safe(text: str) -> str:
 
 
 def blocks(model, lang: str = "en") -> list[Block]:
-    """The report as language-neutral blocks (written out by markdown.py, latex.py, html.py)."""
+    """The report as language-neutral blocks (written out by markdown.py, latex.py, html.py).
+
+    Subexpressions are shown numbered x_1, x_2, … in order, without the gaps left by
+    the ones the model does not need."""
+    robot = model.robot if hasattr(model, "robot") else getattr(model, "robot", None)
+    subs = getattr(model, "subexpressions", None) or []
+    from .notation import printer_for
+    printer = printer_for(robot)
+    printer.renames = {s: "x%d" % (k + 1) for k, (s, _) in enumerate(subs)}
+    try:
+        return _blocks(model, lang)
+    finally:
+        printer.renames = {}
+
+
+def _blocks(model, lang: str) -> list[Block]:
     L = _lang.get(lang)
     derivation = getattr(model, "derivation", None)
     if hasattr(model, "steps") and not hasattr(model, "D"):     # a bare Derivation
@@ -671,6 +686,9 @@ def blocks(model, lang: str = "en") -> list[Block]:
                                            type=ctx.word(joint.type))))
         out += RENDERERS.get(step.kind, generic)(ctx, step)
 
+    if model is not None and ctx.recursive and robot.n > 1:
+        from .closed import closed_blocks
+        out += closed_blocks(ctx)
     if model is not None:
         out.append(Heading(2, L.SECTIONS["summary"]))
         out.append(Para(ctx.word("summary_text")))

@@ -307,5 +307,13 @@ KINDS_NE = {
 }
 
 WORDS.update({
+    "closed_heading": "Closed forms",
+    "closed_text": "The same model expanded (Newton-Euler, every term multiplied out) and written "
+                   "in the book's product form. Entries too long to read are not printed; for "
+                   "them the recursive form above is the one to use.",
+    "closed_long": "%(names)s: too long to read in closed form (number of terms in "
+                   "brackets); see the recursive form above.",
+    "closed_none": "Expanded, this model is too large to read (more than %(budget)s terms "
+                   "made); the recursive form above is the model.",
     "subexpressions_more": "… and %(rest)s more.",
 })

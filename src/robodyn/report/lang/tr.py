@@ -315,5 +315,13 @@ KINDS_NE = {
 }
 
 WORDS.update({
+    "closed_heading": "Kapalı biçimler",
+    "closed_text": "Aynı model açılmış olarak (Newton-Euler, bütün terimler çarpılmış) ve "
+                   "kitabın çarpım biçiminde. Okunamayacak kadar uzun elemanlar yazılmamıştır; "
+                   "onlar için yukarıdaki özyinelemeli biçim kullanılmalıdır.",
+    "closed_long": "%(names)s: kapalı biçimde okunamayacak kadar uzun (terim sayısı "
+                   "parantez içinde); yukarıdaki özyinelemeli biçime bakınız.",
+    "closed_none": "Açıldığında bu model okunamayacak kadar büyüktür (%(budget)s terimden "
+                   "fazla); model yukarıdaki özyinelemeli biçimdir.",
     "subexpressions_more": "… ve %(rest)s alt ifade daha.",
 })
