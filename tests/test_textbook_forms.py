@@ -236,3 +236,31 @@ def test_cli_terminal_and_json(models, tmp_path):
     data = json.loads(run.stdout)
     assert not re.search(r"(sin|cos)\(2\*", run.stdout)
     assert data["D"][0][0].count("cos") + data["D"][0][0].count("sin") <= 8
+
+
+def test_eval_text_prints_numbers_as_written():
+    from robodyn.cli.evaluate import eval_text, snap
+    robot = robodyn.load("rr_planar")
+    out = {"route": "symbolic", "q": [0.0, -0.0], "qd": [0.0, 0.0], "qdd": [0.0, 0.0],
+           "tau": [16.0884, 7e-15], "C": [-0.0, 0.0], "G": [16.0884, 3.5316],
+           "friction": [0.0, 0.0], "D": [[0.908, 0.252], [0.252, 0.108000000000000]]}
+    text = eval_text(robot, out)
+    assert "e-15" not in text and " -0 " not in text + " " and "0.108" in text
+    assert "0.108000" not in text
+    # the snap stays within 1e-13 of the row's size and leaves real numbers alone
+    row = snap([3.0, 5e-13, -1e-14, -0.0], 1e-13)
+    assert list(row) == [3.0, 5e-13, 0.0, 0.0] and str(row[3]) == "0.0"
+
+
+@pytest.mark.slow
+def test_six_joint_report_shows_readable_closed_forms():
+    """PUMA 560 (recursive report): the wrist entries in closed form. By hand: joint 6 turns
+    only link 6, about its own z axis through its COM, so D66 = I6zz; z4 · z6 = cθ5 for the
+    wrist's α = ∓π/2, so D46 = I6zz cθ5."""
+    from robodyn.report import render
+    model = robodyn.load("puma560").derive(method="recursive")
+    md = render(model, "en", "md")
+    closed = md.split("## Closed forms")[1]
+    assert r"D_{66} &= I_{zz_{6}}" in closed
+    assert r"D_{46} &= I_{zz_{6}} c\theta_{5}" in closed
+    assert "too long to read in closed form" in closed and r"$\tau_{1}$ (" in closed
