@@ -584,7 +584,8 @@ def model_latex(model, torques: bool = True) -> str:
     if torques:
         for i in range(model.n):
             rows += torque_rows(model, i)
-    return aligned(rows)
+    from .layout import fit          # long rows broken, as in the reports
+    return fit(aligned(rows))
 
 
 __all__ = ["BookLatexPrinter", "latex", "model_latex", "SYMBOLS", "step_symbol",
