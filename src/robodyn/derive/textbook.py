@@ -553,7 +553,17 @@ def _trig_mono_text(atoms: list[str], mono: tuple[int, ...]) -> str | None:
     return "*".join(out) or None
 
 
+CHUNK = 64      # terms per bracketed sub-sum of a long text sum
+
+
 def _join(items: list[str]) -> str:
+    """a + b - c …; a sum of many terms is bracketed in chunks, (a + … ) + (…), so that
+    parsers building one node per operation (Python's compile, sympify) never nest deeper
+    than a few hundred levels."""
+    if len(items) > 2 * CHUNK:
+        items = ["(" + _join(items[k:k + CHUNK]) + ")" for k in range(0, len(items), CHUNK)]
+        if len(items) > 2 * CHUNK:
+            return _join(items)
     return " + ".join(items).replace("+ -", "- ") or "0"
 
 
