@@ -29,7 +29,7 @@ def _tex_preamble(L, title: str) -> str:
         "\\documentclass[a4paper,11pt]{article}\n"
         "\\usepackage[utf8]{inputenc}\n"
         "\\usepackage[T1]{fontenc}\n"
-        "\\IfFileExists{lmodern.sty}{\\usepackage{lmodern}}{}\n"
+        "\\usepackage{lmodern}\n"      # vector (Type 1) fonts, not bitmap Type 3
         + babel +
         "\\usepackage{amsmath}\n"
         "\\usepackage{amssymb}\n"
@@ -42,7 +42,8 @@ def _tex_preamble(L, title: str) -> str:
         "\\newsavebox{\\rdbox}\n"
         "\\newcommand{\\rdmath}[1]{\\par\\noindent"
         "\\sbox{\\rdbox}{$\\displaystyle #1$}%\n"
-        "  \\ifdim\\wd\\rdbox>\\linewidth\\resizebox{\\linewidth}{!}{\\usebox{\\rdbox}}%\n"
+        "  \\ifdim\\wd\\rdbox>\\linewidth\\typeout{robodyn: display shrunk from \\the\\wd\\rdbox}%\n"
+        "  \\resizebox{\\linewidth}{!}{\\usebox{\\rdbox}}%\n"
         "  \\else\\makebox[\\linewidth]{\\usebox{\\rdbox}}\\fi\\par}\n"
         "\\newcommand{\\rdfit}[1]{\\par\\noindent\\sbox{\\rdbox}{#1}%\n"
         "  \\ifdim\\wd\\rdbox>\\linewidth\\resizebox{\\linewidth}{!}{\\usebox{\\rdbox}}%\n"
