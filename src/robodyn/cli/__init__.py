@@ -8,6 +8,8 @@ import argparse
 import importlib
 import sys
 
+import numpy as np
+
 from .common import EXIT_BAD_INPUT, UserError
 
 
@@ -18,9 +20,15 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return EXIT_BAD_INPUT
     try:
-        return args.run(args)
+        # overflow and 0/0 are reported by the checks at the boundaries, as errors naming
+        # what overflowed; NumPy's own warnings would only precede them as noise
+        with np.errstate(all="ignore"):
+            return args.run(args)
     except UserError as exc:
         print(f"robodyn: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except _user_facing_errors() as exc:      # a library's own report of bad input
+        print(f"robodyn: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except BrokenPipeError:
         return 0
@@ -31,6 +39,15 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("robodyn: interrupted", file=sys.stderr)
         return 130
+
+
+def _user_facing_errors() -> tuple:
+    """Errors the library raises for bad input (files, expressions, numbers): a command
+    that forgot to translate one still exits 2 with its one-line message."""
+    from ..numeric.base import NumericError
+    from ..robot.expr import ExpressionError
+    from ..robot.parse import RobotFileError
+    return (NumericError, ExpressionError, RobotFileError)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -33,6 +33,7 @@ _GREEK_UPPER = {"Gamma", "Delta", "Theta", "Lambda", "Xi", "Pi", "Sigma", "Upsil
                 "Psi", "Omega"}
 _NAME = re.compile(r"([A-Za-z]+?)(\d*)")
 _INERTIA = re.compile(r"I([xyz]{1,2})(\d*)")
+_INERTIA_FIRST = re.compile(r"I(\d+)([xyz]{1,2})")
 _INDEXED = re.compile(r"([A-Za-z]+?)(\d+)")
 
 
@@ -59,6 +60,12 @@ def name_latex(name: str) -> str:
     if m:
         axes, index = m.groups()
         return "I_{%s_{%s}}" % (axes, index) if index else "I_{%s}" % axes
+    m = _INERTIA_FIRST.fullmatch(name)         # I6zz (Corke's names): I_{zz_{6}}
+    if m:
+        return "I_{%s_{%s}}" % (m.group(2), m.group(1))
+    m = re.fullmatch(r"([a-z])(\d+)([a-z]+)", name)      # r6z, r2x: r_{6z}
+    if m:
+        return "%s_{%s%s}" % m.groups()
     m = _NAME.fullmatch(name)
     if m is None:
         return r"\mathrm{%s}" % name.replace("_", r"\_")
@@ -104,7 +111,11 @@ class BookLatexPrinter(LatexPrinter):
 
     # -- symbols -----------------------------------------------------------
     def _print_Symbol(self, expr, style="plain"):
-        return symbol_name_latex(expr.name)
+        # a report may number the subexpressions it shows afresh (x_1, x_2, … without gaps)
+        name = self.renames.get(expr, expr.name) if self.renames else expr.name
+        return symbol_name_latex(name)
+
+    renames: dict = {}
 
     # -- the book's c\theta_{12} ---------------------------------------------
     def _joint_angle(self, arg) -> str | None:
@@ -182,9 +193,26 @@ class BookLatexPrinter(LatexPrinter):
             return 6
         return 5
 
+    def _print_Float(self, expr):
+        """Numbers as a person writes them: 0.108, 9.81, 2 (12 significant digits at most)."""
+        x = float(expr)
+        if x == int(x) and abs(x) < 1e15:
+            return str(int(x))
+        text = "%.12g" % x
+        if "e" in text:
+            mant, exp = text.split("e")
+            return r"%s \cdot 10^{%d}" % (mant, int(exp))
+        return text
+
     @staticmethod
     def _natural(f) -> tuple:
         base = f.base if f.is_Pow else f
+        if isinstance(base, (sp.sin, sp.cos)):
+            # cθ1 cθ23: by the angles' indices, then cosine before sine
+            names = sorted(s.name for s in base.args[0].free_symbols)
+            keys = [tuple(int(p) if p.isdigit() else p for p in re.split(r"(\d+)", n))
+                    for n in names]
+            return (min(keys) if keys else (), len(keys), isinstance(base, sp.sin))
         name = base.name if base.is_Symbol else sp.srepr(base)
         parts = re.split(r"(\d+)", name)
         return tuple(int(p) if p.isdigit() else p for p in parts)
@@ -240,8 +268,34 @@ def printer_for(robot: Any = None) -> BookLatexPrinter:
 
 
 def latex(expr: Any, robot: Any = None) -> str:
-    """One expression or matrix in the book's notation (matrices as bmatrix)."""
-    return printer_for(robot).doprint(sp.sympify(expr) if not isinstance(expr, str) else expr)
+    """One expression or matrix in the book's notation (matrices as bmatrix); with a robot,
+    trigonometric polynomials in the book's product form (cθ1 cθ23, s²θ2)."""
+    if isinstance(expr, str):
+        return printer_for(robot).doprint(expr)
+    return printer_for(robot).doprint(book(expr, robot))
+
+
+_BOOK: dict = {}
+
+
+def book(expr: Any, robot: Any = None):
+    """`expr` (or each entry of a matrix) in the textbook form, when it has sines or cosines
+    of the robot's angles; anything else as it is. Cached: reports print entries repeatedly."""
+    if robot is None:
+        return sp.sympify(expr)
+    if isinstance(expr, sp.MatrixBase):
+        return sp.ImmutableMatrix(expr.shape[0], expr.shape[1], [book(e, robot) for e in expr])
+    e = sp.sympify(expr)
+    if not isinstance(e, sp.Expr) or not e.has(sp.sin, sp.cos):
+        return e
+    key = (e, id(robot))
+    hit = _BOOK.get(key)
+    if hit is None or hit[0] is not robot:
+        from ..derive.textbook import textbook_form
+        if len(_BOOK) > 5000:
+            _BOOK.clear()
+        hit = _BOOK[key] = (robot, textbook_form(e, robot=robot))
+    return hit[1]
 
 
 # -- the book's symbols for each recorded step --------------------------------
@@ -334,7 +388,7 @@ def visible_width(tex: str) -> int:
 
 def signed_terms(expr: sp.Expr, robot: Any = None) -> list[str]:
     """An expression as its printed terms, each starting with '+ ' or '- '."""
-    expr = sp.sympify(expr)
+    expr = book(expr, robot)
     if expr == 0:
         return []
     printer = printer_for(robot)
@@ -387,7 +441,8 @@ def velocity_monomials(expr: sp.Expr, robot: Any) -> list[tuple[tuple[int, ...],
     group = getattr(robot, "inertial_symbols", ())
     out = []
     for key in sorted(groups, key=lambda k: (len(k), k)):
-        c = compact(groups[key], group)
+        c = groups[key]
+        c = book(c, robot) if c.has(sp.sin, sp.cos) else compact(c, group)
         if c != 0:
             out.append((key, c))
     return out
@@ -453,14 +508,15 @@ def aligned(rows: Sequence[tuple[str, str]]) -> str:
 def torque_rows(model, i: int, width: int = 60) -> list[tuple[str, str]]:
     """τ_i (0-based i) as aligned rows, broken between terms."""
     robot = model.robot
-    terms = torque_terms(model.D, model.C, model.G, model.b, i, robot)
+    D, C, G = _forms(model)
+    terms = torque_terms(D, C, G, model.b, i, robot)
     rows = join_rows(terms, width)
     out = [(r"\tau_{%d}" % (i + 1), rows[0])]
     out += [("", r) for r in rows[1:]]
     return out
 
 
-WIDE = 72     # characters shown (with the left-hand side): wider matrices get named elements
+WIDE = 66     # characters shown (with the left-hand side): wider matrices get named elements
 
 
 def matrix_width(m, robot: Any = None) -> int:
@@ -507,18 +563,29 @@ def named_rows(lhs: str, m, robot: Any, entry, symmetric: bool = False,
     return rows
 
 
+def _forms(model):
+    """D, C, G of a model in the textbook form (from its exact polynomials when it has them)."""
+    from ..derive.textbook import model_forms
+    forms = model_forms(model)
+    if forms is None:
+        return model.D, model.C, model.G
+    return forms["D"], forms["C"], forms["G"]
+
+
 def model_latex(model, torques: bool = True) -> str:
     """D, C, G (and b when there is friction) and each τ_i, as one aligned block."""
     robot = model.robot
-    rows = named_rows("D(q)", model.D, robot, lambda r, c: "D_{%d%d}" % (r + 1, c + 1), True)
-    rows += named_rows(r"C(q,\dot{q})", model.C, robot, lambda r, c: "C_{%d}" % (r + 1))
-    rows += named_rows("G(q)", model.G, robot, lambda r, c: "G_{%d}" % (r + 1))
+    D, C, G = _forms(model)
+    rows = named_rows("D(q)", D, robot, lambda r, c: "D_{%d%d}" % (r + 1, c + 1), True)
+    rows += named_rows(r"C(q,\dot{q})", C, robot, lambda r, c: "C_{%d}" % (r + 1))
+    rows += named_rows("G(q)", G, robot, lambda r, c: "G_{%d}" % (r + 1))
     if any(x != 0 for x in model.b):
         rows += named_rows(r"b(\dot{q})", model.b, robot, lambda r, c: "b_{%d}" % (r + 1))
     if torques:
         for i in range(model.n):
             rows += torque_rows(model, i)
-    return aligned(rows)
+    from .layout import fit          # long rows broken, as in the reports
+    return fit(aligned(rows))
 
 
 __all__ = ["BookLatexPrinter", "latex", "model_latex", "SYMBOLS", "step_symbol",
