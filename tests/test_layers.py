@@ -7,7 +7,7 @@ from pathlib import Path
 
 SRC = Path(__file__).resolve().parent.parent / "src" / "robodyn"
 # a package may import its own layer and the layers below it
-LAYERS = {"registry": 0, "robot": 1, "algorithms": 2, "derive": 3, "numeric": 4, "codegen": 5,
+LAYERS = {"registry": 0, "outputs": 0, "robot": 1, "algorithms": 2, "derive": 3, "numeric": 4, "codegen": 5,
           "sim": 6, "report": 6, "identify": 7, "check": 7, "cli": 8, "web": 9}
 
 

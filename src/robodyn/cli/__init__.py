@@ -10,7 +10,7 @@ import sys
 
 import numpy as np
 
-from .common import EXIT_BAD_INPUT, UserError
+from .common import EXIT_BAD_INPUT, OutputError, UserError
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -24,7 +24,7 @@ def main(argv: list[str] | None = None) -> int:
         # what overflowed; NumPy's own warnings would only precede them as noise
         with np.errstate(all="ignore"):
             return args.run(args)
-    except UserError as exc:
+    except (UserError, OutputError) as exc:
         print(f"robodyn: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except _user_facing_errors() as exc:      # a library's own report of bad input

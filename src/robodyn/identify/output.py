@@ -1,19 +1,17 @@
 """What identification writes: identified.yaml, base_parameters.csv, report.md and plots.
 
-Everything goes to a temporary sibling folder first and is renamed into place
+Everything is staged (robodyn.outputs) and renamed into place
 at the end, so a failure leaves nothing half-written.
 """
 from __future__ import annotations
 
 import csv
 import io
-import os
-import shutil
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
+from ..outputs import staged_outputs
 from ..robot.write import robot_to_yaml
 
 
@@ -92,24 +90,16 @@ def write_identification(result, out_dir, source: str, joint_names,
     """OUT/identified.yaml (method feasible), base_parameters.csv, report.md, torques.png,
     residuals.png; all or nothing."""
     out_dir = Path(out_dir)
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
     files = {"base_parameters.csv": base_parameters_csv(base_parameter_rows(result)),
              "report.md": report_markdown(result, source, joint_names)}
     if result.robot is not None:
         files["identified.yaml"] = robot_to_yaml(result.robot, header=header)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent))
-    try:
+    outputs = staged_outputs(out_dir)
+    with outputs as stage:
         for name, text in files.items():
-            (tmp / name).write_text(text, encoding="utf-8")
-        plot_torques(result, joint_names, tmp)
-        out_dir.mkdir(exist_ok=True)
-        written = []
-        for item in sorted(tmp.iterdir()):
-            os.replace(item, out_dir / item.name)
-            written.append(out_dir / item.name)
-        return written
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
+            stage.path(name).write_text(text, encoding="utf-8")
+        plot_torques(result, joint_names, stage.dir)
+    return outputs.written
 
 
 __all__ = ["write_identification", "base_parameter_rows", "base_parameters_csv"]
