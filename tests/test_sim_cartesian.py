@@ -18,7 +18,6 @@ import pytest
 import robodyn
 from robodyn.numeric import NumericError, RecursiveNumeric
 from robodyn.sim.cartesian import CartesianDynamics, joint_torques, reorder_wrench
-from robodyn.sim.dynamics import JacobianDynamics
 from robodyn.sim.kinematics import Kinematics, rotation_log
 
 from robots_random import random_robot_dict, random_states
@@ -113,7 +112,7 @@ def test_lambda_against_its_definition(robot_name):
     robot = robodyn.load("puma560") if robot_name == "puma560" else random_arm(7)
     kin = Kinematics(robot)
     ref = RecursiveNumeric(robot)
-    cart = CartesianDynamics(JacobianDynamics(robot))
+    cart = CartesianDynamics(RecursiveNumeric(robot))
     q = nonsingular_states(kin, 21, 6)
     rng = np.random.default_rng(22)
     from test_sim_kinematics import fd_jacobian
@@ -142,7 +141,7 @@ def test_cartesian_dynamics_reproduce_joint_space_dynamics():
     robot = robodyn.load("puma560")
     kin = Kinematics(robot)
     ref = RecursiveNumeric(robot)
-    cart = CartesianDynamics(JacobianDynamics(robot))
+    cart = CartesianDynamics(RecursiveNumeric(robot))
     q = nonsingular_states(kin, 31, 5)
     rng = np.random.default_rng(32)
     qd, qdd = rng.normal(size=(2, len(q), 6))
@@ -164,7 +163,7 @@ def test_cartesian_dynamics_reproduce_joint_space_dynamics():
 def test_rr_arm_task_rows_and_closed_form():
     """Position rows only (the planar arm has two joints): Λ = J⁻ᵀ D J⁻¹ with the book's D."""
     robot = robodyn.load(RR)
-    cart = CartesianDynamics(JacobianDynamics(robot), rows=["px", "py"])
+    cart = CartesianDynamics(RecursiveNumeric(robot), rows=["px", "py"])
     l1, l2, m1, m2 = 0.4, 0.3, 2.0, 1.2
     for q in ([0.3, 0.8], [-1.2, 2.0]):
         q = np.array(q)
@@ -179,11 +178,11 @@ def test_rr_arm_task_rows_and_closed_form():
         np.testing.assert_allclose(cart.jacobian(q), J, atol=1e-15)
     assert cart.row_names == ["px", "py"]
     with pytest.raises(NumericError, match="singular"):
-        CartesianDynamics(JacobianDynamics(robot)).mass_matrix([0.3, 0.8])    # all 6 rows
+        CartesianDynamics(RecursiveNumeric(robot)).mass_matrix([0.3, 0.8])    # all 6 rows
     with pytest.raises(NumericError, match="singular"):
         cart.mass_matrix([0.3, 0.0])                                          # arm stretched
     with pytest.raises(ValueError, match="unknown task row"):
-        CartesianDynamics(JacobianDynamics(robot), rows=["qx"])
+        CartesianDynamics(RecursiveNumeric(robot), rows=["qx"])
 
 
 def test_cartesian_from_symbolic_numeric_model():
@@ -191,7 +190,7 @@ def test_cartesian_from_symbolic_numeric_model():
     robot = robodyn.load(RR)
     sym = robot.derive().numeric()
     a = CartesianDynamics(sym, rows=["x", "y"])
-    b = CartesianDynamics(JacobianDynamics(robot), rows=["x", "y"])
+    b = CartesianDynamics(RecursiveNumeric(robot), rows=["x", "y"])
     q, qd = np.array([0.3, 0.8]), np.array([0.5, -1.0])
     np.testing.assert_allclose(a.mass_matrix(q), b.mass_matrix(q), rtol=1e-12)
     np.testing.assert_allclose(a.coriolis(q, qd), b.coriolis(q, qd), rtol=1e-10, atol=1e-12)

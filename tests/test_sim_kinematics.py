@@ -1,4 +1,4 @@
-"""robodyn.sim.kinematics and robodyn.sim.dynamics against independent references.
+"""robodyn.sim.kinematics against independent references.
 
 - Tool pose and geometric Jacobian against Pinocchio (forward kinematics and
   computeFrameJacobian in the LOCAL_WORLD_ALIGNED frame, i.e. [v; ω] of the tool
@@ -6,8 +6,7 @@
   multiplied out by hand, not through robodyn.robot.frames.
 - The Jacobian and J̇ q̇ against central finite differences of the forward
   kinematics (needs no Pinocchio).
-- The simulator's plant model (JacobianDynamics: the book's Σ m AᵀA + BᵀIB) against
-  RecursiveNumeric (RNEA/CRBA), itself checked against Pinocchio elsewhere.
+- The simulator's friction coefficients, read off a model or probed.
 - Potential energy: ∂P/∂q = G(q), the book's gravity vector.
 
 Tolerances: Pinocchio and RecursiveNumeric comparisons are exact algorithms in
@@ -24,7 +23,7 @@ import pytest
 
 import robodyn
 from robodyn.numeric import NumericError, RecursiveNumeric
-from robodyn.sim.dynamics import JacobianDynamics, friction_coefficients
+from robodyn.sim.integrate import friction_coefficients
 from robodyn.sim.kinematics import Kinematics, rotation_log
 
 from robots_random import random_robot_dict, random_states
@@ -188,28 +187,10 @@ def test_rr_arm_tool_and_jacobian_closed_form():
 
 
 # -- the plant model ---------------------------------------------------------------------
-@pytest.mark.parametrize("seed,conv", [(s, c) for s in range(6) for c in ("modified", "standard")])
-def test_jacobian_dynamics_equals_recursive_newton_euler(seed, conv):
-    robot = robodyn.from_dict(random_robot_dict(seed, convention=conv))
-    a, b = RecursiveNumeric(robot), JacobianDynamics(robot)
-    q, qd, qdd = random_states(11, robot.n, 10)
-    D = a.mass_matrix(q)
-    scale = np.abs(D).max()
-    np.testing.assert_allclose(b.mass_matrix(q), D, atol=1e-10 * scale)
-    G = a.gravity(q)
-    np.testing.assert_allclose(b.gravity(q), G, atol=1e-10 * np.abs(G).max())
-    C = a.coriolis(q, qd)
-    np.testing.assert_allclose(b.coriolis(q, qd), C, atol=1e-10 * max(np.abs(C).max(), scale))
-    tau = a.inverse_dynamics(q, qd, qdd)
-    np.testing.assert_allclose(b.inverse_dynamics(q, qd, qdd), tau, atol=1e-10 * np.abs(tau).max())
-    np.testing.assert_allclose(b.forward_dynamics(q, qd, tau), qdd, atol=1e-8)
-    # one state at a time (the simulator's path, with its cache) equals the batch
-    for k in range(3):
-        Dk, bias = b.terms(q[k], qd[k])
-        Dk2, bias2 = b.terms(q[k], qd[k])                 # cached
-        assert bias2 is bias
-        np.testing.assert_allclose(Dk, D[k], atol=1e-10 * scale)
-        np.testing.assert_allclose(bias, C[k] + G[k], atol=1e-10 * max(np.abs(C).max(), scale))
+def test_friction_coefficients_read_or_probed():
+    """The simulator's friction law: read off the model's chain, or probed from b(1), b(2)."""
+    a = RecursiveNumeric(robodyn.from_dict(random_robot_dict(2)))
+    b = a
     Fv, Fc = friction_coefficients(b)
     np.testing.assert_array_equal(Fv, a.chain.viscous)
     np.testing.assert_array_equal(Fc, a.chain.coulomb)

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import robodyn
-from robodyn.sim import PDGravity, JacobianDynamics, quintic, simulate
+from robodyn.sim import Kinematics, PDGravity, quintic, simulate
 from robodyn.sim.animate import animate, skeleton, still
 from robodyn.sim.plots import DPI, FIGSIZE, save_plots
 
@@ -39,7 +39,7 @@ def assert_picture(rgb, width, height):
 @pytest.fixture(scope="module")
 def tracking_result():
     robot = robodyn.load(RR)
-    num = JacobianDynamics(robot)
+    num = robot.compile()
     ref = quintic([0.0, 0.0], [0.9, -0.6], 1.0)
     ctl = PDGravity(num, kp=[60.0, 20.0], kd=[8.0, 2.0], reference=ref)
     return robot, simulate(num, ctl, duration=1.5, rate=50)
@@ -87,7 +87,7 @@ def test_gif_of_the_arm_moving(tracking_result, tmp_path):
 
 def test_skeleton_points_follow_the_chain():
     robot = robodyn.load(RR)
-    pts, frames, com = skeleton(JacobianDynamics(robot).kinematics, np.array([0.0, 0.0]))
+    pts, frames, com = skeleton(Kinematics(robot), np.array([0.0, 0.0]))
     # base, (joint 1, frame 1), (joint 2, frame 2), tool: along x at 0, 0, 0, 0.4, 0.4, 0.7
     np.testing.assert_allclose(pts[:, 0], [0, 0, 0, 0.4, 0.4, 0.7], atol=1e-15)
     assert frames.shape == (4, 4, 4)                 # frames 0, 1, 2 and the tool

@@ -27,7 +27,7 @@ from scipy.optimize import fsolve
 
 import robodyn
 from robodyn.numeric import RecursiveNumeric
-from robodyn.sim import (PD, PID, ComputedTorque, ConstantTorque, Controller, JacobianDynamics,
+from robodyn.sim import (PD, PID, ComputedTorque, ConstantTorque, Controller, Kinematics,
                          PDGravity, quintic, simulate, wrong_model_computed_torque)
 from robodyn.sim.control import scaled_model
 
@@ -114,7 +114,7 @@ def test_simulate_accepts_any_numeric_model():
 # -- controllers -----------------------------------------------------------------------------
 def test_computed_torque_tracks_a_quintic():
     puma = robodyn.load("puma560")
-    num = JacobianDynamics(puma)
+    num = puma.compile()
     ref = quintic(np.zeros(6), [0.8, -0.5, 0.6, 1.0, -0.7, 0.9], 2.0)
     ctl = ComputedTorque(num, kp=100, kd=20, reference=ref)
     res = simulate(num, ctl, duration=2.2, rate=50, rtol=1e-9, atol=1e-11)
@@ -154,7 +154,7 @@ def test_pd_gravity_compensation_settles_on_the_setpoint():
     robot = arm3()
     target = np.array([0.5, -0.4, 0.8])
     kp, kd = pd_gains(robot, target)
-    ctl = PDGravity(JacobianDynamics(robot), kp, kd, target)
+    ctl = PDGravity(robot.compile(), kp, kd, target)
     res = simulate(robot, ctl, duration=3.0, rate=50)
     assert np.abs(res.q[-1] - target).max() < 1e-3
     assert np.abs(res.error[0] - target).max() == 0                 # a step from 0
@@ -223,8 +223,8 @@ def test_power_balance_with_friction_and_control():
     from robots_random import random_robot_dict
     robot = robodyn.from_dict(random_robot_dict(3, types="RPR", convention="standard"))
     eps = 0.05
-    kin_num = JacobianDynamics(robot)
-    Fv, Fc = kin_num.kinematics.viscous, kin_num.kinematics.coulomb
+    kin = Kinematics(robot)
+    Fv, Fc = kin.viscous, kin.coulomb
     assert Fc.min() > 0 and Fv.min() > 0
     ctl = PD(20.0, 1.0, [0.5, 0.1, -0.5])
     res = simulate(robot, ctl, duration=1.0, rate=1000, rtol=1e-10, atol=1e-12, method="DOP853",

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from .derive import DynamicModel  # robot.derive(); the name `derive` stays the subpackage
 from .robot import Robot, RobotFileError, from_dict, load_file, loads
-from .sim import simulate
+from .sim import rollout, simulate, sweep
 
 __version__ = "0.1.0"
 
@@ -28,4 +28,4 @@ def load(source: str | Path) -> Robot:
 
 
 __all__ = ["load", "loads", "from_dict", "Robot", "DynamicModel", "RobotFileError",
-           "simulate", "__version__"]
+           "simulate", "rollout", "sweep", "__version__"]

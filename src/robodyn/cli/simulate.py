@@ -49,7 +49,8 @@ def register(subparsers) -> None:
     s.add_argument("--rtol", type=float, default=1e-6)
     s.add_argument("--atol", type=float, default=1e-8)
     s.add_argument("--method", default="RK45", choices=METHODS,
-                   help="solve_ivp method (Radau/BDF for stiff friction)")
+                   help="RK45, RK23, DOP853 run in C; Radau/BDF/LSODA (stiff friction) in "
+                        "SciPy on the C right-hand side")
     s.add_argument("--controller", default="none", choices=CONTROLLERS)
     s.add_argument("--trajectory", choices=KINDS, help="reference from q0 to --target")
     s.add_argument("--target", nargs="+", metavar="Q", help="goal positions (a set-point "
@@ -132,12 +133,18 @@ def _out_dir(path: str) -> Path:
 
 
 def _models(robot, values):
+    """The plant (compiled C, or the NumPy kernels without a compiler)."""
     from ..numeric.base import NumericError
-    from ..sim.dynamics import JacobianDynamics
+    from ..sim.integrate import plant_model
     try:
-        return JacobianDynamics(robot, values)
-    except NumericError as exc:
+        return plant_model(robot, values)
+    except (NumericError, ValueError) as exc:
         raise UserError(str(exc)) from None
+
+
+def _kinematics(robot, values):
+    from ..sim.kinematics import Kinematics
+    return Kinematics(robot, values)
 
 
 # -- simulate ----------------------------------------------------------------------
@@ -275,8 +282,8 @@ def cmd_simulate(args) -> int:
         written += save_plots(result, out)
     if args.animate:
         from ..sim.animate import animate
-        written.append(animate(numeric.kinematics, result.t, result.q, out / "animation.gif",
-                               max_frames=args.frames))
+        written.append(animate(_kinematics(robot, values), result.t, result.q,
+                               out / "animation.gif", max_frames=args.frames))
     print(summary(result), file=sys.stdout)
     for path in written:
         print(f"wrote {path}", file=sys.stderr)
@@ -285,7 +292,7 @@ def cmd_simulate(args) -> int:
 
 def summary(result) -> str:
     lines = [f"{result.robot_name}: {result.controller}, {len(result.t)} samples over "
-             f"{result.t[-1]:g} s ({result.method}, {result.nfev} evaluations, "
+             f"{result.t[-1]:g} s ({result.method} in {result.engine}, {result.nfev} evaluations, "
              f"{result.wall_time:.2f} s)"]
     if result.status != "done":
         lines.append(f"  {result.status}: {result.message}")
@@ -329,8 +336,7 @@ def cmd_animate(args) -> int:
     robot = load_robot(args.robot)
     n = robot.n
     values = parse_sets(robot, args.set)
-    numeric = _models(robot, values)
-    kin = numeric.kinematics
+    kin = _kinematics(robot, values)
     out = Path(args.output)
     suffix = out.suffix.lower()
     if suffix not in STILL_SUFFIXES + (".gif",):
@@ -366,7 +372,7 @@ def cmd_animate(args) -> int:
         qs = quintic(q, to, args.duration).evaluate(t)[0]
     else:
         from ..sim.integrate import simulate
-        result = simulate(numeric, None, duration=args.duration,
+        result = simulate(_models(robot, values), None, duration=args.duration,
                           rate=(args.frames - 1) / args.duration, q0=q)
         t, qs = result.t, result.q
     animate(kin, t, qs, out, frames=not args.no_frames, max_frames=args.frames)

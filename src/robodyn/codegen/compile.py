@@ -17,6 +17,11 @@ the arithmetic instead of ctypes' few microseconds; without it every call
 goes through ctypes. Batches are one call whatever the path: the loop over
 states runs in C, on `threads` OpenMP threads for large batches.
 
+Every library also carries integrator.c, the simulator's loops (adaptive
+Runge-Kutta for `robodyn.simulate`, fixed-step batches for `robodyn.rollout`):
+it calls the model through function pointers (`CompiledDynamics.c_function`), so
+its source is the same for every model and a part of the hash.
+
 Without a working C compiler `compile_model` warns and returns the NumPy
 `RecursiveNumeric` evaluator, which has the same methods.
 """
@@ -46,7 +51,9 @@ from .printers import c_source
 PREFIX = "robodyn_"
 DEFAULT_FLAGS = ("-O3", "-march=native", "-fno-math-errno", "-fPIC", "-shared")
 _HERE = Path(__file__).resolve().parent
-_GENERATOR_FILES = ("trace.py", "algorithms.py", "codemodel.py", "printers.py", "compile.py")
+_GENERATOR_FILES = ("trace.py", "algorithms.py", "codemodel.py", "printers.py", "compile.py",
+                    "integrator.c")
+INTEGRATOR_SOURCE = _HERE / "integrator.c"   # the simulator's loops, one more unit of the library
 
 
 class CompileError(RuntimeError):
@@ -248,6 +255,9 @@ def build_library(cm, directory: Path, module: str, cc: str, flags, openmp: bool
             path = work / f"part{k}.c"
             path.write_text(c_source(cm, PREFIX, functions=names))
             units.append((path, []))
+        path = work / "integrator.c"          # the same for every model: see integrator.c
+        shutil.copy(INTEGRATOR_SOURCE, path)
+        units.append((path, []))
         if python:
             path = work / "python.c"
             path.write_text(python_shim(cm, PREFIX, module))
@@ -350,7 +360,8 @@ def compile_model(source, values=None, *, threads: int | None = None, cache_dir=
     if lib.exists() and meta_path.exists():
         try:
             meta = json.loads(meta_path.read_text())
-            return CompiledDynamics(lib, meta, module, threads=threads, robot=robot, chain=chain)
+            return CompiledDynamics(lib, meta, module, threads=threads, robot=robot, chain=chain,
+                                    values=values)
         except (OSError, ValueError, KeyError, AttributeError):
             meta = None                  # unreadable or damaged: build it again
     if meta is None:
@@ -373,7 +384,8 @@ def compile_model(source, values=None, *, threads: int | None = None, cache_dir=
         tmp = meta_path.with_suffix(".json.part")
         tmp.write_text(json.dumps(meta, indent=1))
         os.replace(tmp, meta_path)
-    return CompiledDynamics(lib, meta, module, threads=threads, robot=robot, chain=chain)
+    return CompiledDynamics(lib, meta, module, threads=threads, robot=robot, chain=chain,
+                            values=values)
 
 
 def _fallback(robot, values, chain, why: str):
@@ -405,8 +417,10 @@ class CompiledDynamics(NumericDynamics):
     """
     route = "compiled"
 
-    def __init__(self, library, meta: dict, module: str, threads=None, robot=None, chain=None):
+    def __init__(self, library, meta: dict, module: str, threads=None, robot=None, chain=None,
+                 values=None):
         self.library = Path(library)
+        self.values = dict(values) if values else None     # the overrides it was built with
         self.meta = meta
         self.n = int(meta["n"])
         self.name = meta["name"]
@@ -523,6 +537,21 @@ class CompiledDynamics(NumericDynamics):
             if res is not None:
                 return res
         return self._call("forward_dynamics", q, qd, tau, out=out)
+
+    def c_function(self, name: str, batch: bool = False) -> int | None:
+        """Address of the C function robodyn_<name> (or its _batch form), None if not generated.
+
+        For the simulator's C loops (integrator.c), which call the model through pointers.
+        """
+        if name not in self._c:
+            return None
+        fn = getattr(self._lib, f"{PREFIX}{name}{'_batch' if batch else ''}")
+        return ctypes.cast(fn, ctypes.c_void_p).value
+
+    @property
+    def c_library(self):
+        """The loaded library (ctypes.CDLL): the model's functions and integrator.c's."""
+        return self._lib
 
     def mass_matrix_dot(self, q, qd):
         """Ḋ(q, q̇) = N + Nᵀ (exact: N is the Christoffel matrix)."""

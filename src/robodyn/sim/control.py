@@ -233,10 +233,6 @@ class ComputedTorque(Controller):
     def torque(self, t, q, qd):
         e, ed, qddr = self._errors(t, q, qd)
         v = qddr + self.Kd @ ed + self.Kp @ e
-        terms = getattr(self.model, "terms", None)
-        if terms is not None:                         # JacobianDynamics: one pass, cached
-            D, bias = terms(q, qd)
-            return D @ v + bias + self.model.friction(qd)
         return self.model.inverse_dynamics(q, qd, v)
 
 
@@ -259,9 +255,12 @@ def scaled_model(robot, mass_scale: float = 1.2, inertia: bool = True):
 
 def wrong_model_computed_torque(robot, kp, kd, reference, mass_scale: float = 1.2,
                                 values=None, inertia: bool = True) -> ComputedTorque:
-    """Computed torque whose model has every link's mass scaled by `mass_scale`."""
-    from .dynamics import JacobianDynamics
-    ctl = ComputedTorque(JacobianDynamics(scaled_model(robot, mass_scale, inertia), values),
+    """Computed torque whose model has every link's mass scaled by `mass_scale`.
+
+    The model is the scaled robot compiled (the NumPy kernels without a compiler).
+    """
+    from .integrate import plant_model
+    ctl = ComputedTorque(plant_model(scaled_model(robot, mass_scale, inertia), values),
                          kp, kd, reference)
     ctl.name = "computed-torque-wrong"
     ctl.mass_scale = mass_scale

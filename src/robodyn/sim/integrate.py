@@ -1,15 +1,34 @@
-"""Forward-dynamics simulation: D(q) q̈ = τ − C(q, q̇) − G(q) − b(q̇), integrated with SciPy.
+"""Forward-dynamics simulation: D(q) q̈ = τ − C(q, q̇) − G(q) − b(q̇), integrated in C.
 
 `simulate(robot, controller, duration, rate, ...)` integrates the state
-(q, q̇, controller states) with `scipy.integrate.solve_ivp` and samples it at
-`rate` Hz. Anything can be the plant: a Robot (then `JacobianDynamics`, the
-book's sums evaluated numerically, is used) or any NumericDynamics
-(RecursiveNumeric, a compiled SymbolicNumeric, ...).
+(q, q̇, controller states) and samples it at `rate` Hz. The plant is the
+robot's compiled model (`robot.compile(values)`, generated C); where no C
+compiler exists, the NumPy kernels (`robot.numeric(values)`). Any
+NumericDynamics can be given instead of a Robot.
+
+Where the integration runs (`result.engine`):
+
+- "c": the whole loop in C (robodyn/codegen/integrator.c, compiled into the
+  model's library): methods "RK45" (Dormand-Prince 5(4), the default), "RK23"
+  and "DOP853", with SciPy's tableaux and step-size control, dense output on
+  the sample grid, joint-limit events located on the dense output. Used when
+  the plant is compiled, the controller is a built-in one (ConstantTorque, PD,
+  PDGravity, PID, ComputedTorque; their models compiled) whose reference is a
+  Setpoint or a robodyn trajectory, and limit_mode is "stop" (or no limits).
+- "scipy+c": SciPy's `solve_ivp` calling the C right-hand side (controller
+  and plant in C, one ctypes call per evaluation): the stiff methods
+  "Radau", "BDF", "LSODA" (SciPy's maintained implementations — an implicit
+  method needs Jacobians and linear solves, and takes few steps where it
+  pays, so the per-call overhead matters little).
+- "scipy": `solve_ivp` with the controller in Python: controllers you write,
+  and limit_mode="clamp" (the locked-joint dynamics below); the plant's
+  functions are still the compiled ones.
 
 Methods. "RK45" (default), "DOP853" (high order: use it with tight tolerances,
 e.g. rtol = 1e-10 for energy checks), "RK23" are adaptive explicit Runge-Kutta
 methods; "Radau", "BDF", "LSODA" are implicit/stiff ones, for stiff friction
-(a small friction ε below) or stiff gains.
+(a small friction ε below) or stiff gains. engine="scipy" forces SciPy for
+any method (the reference the C loop is tested against).
 
 Friction. The joint friction is b(q̇) = F_v q̇ + F_c sign(q̇) (viscous and
 Coulomb, from the robot file). sign() jumps at q̇ = 0, which an adaptive
@@ -47,10 +66,11 @@ acceleration vector, h_i the centres of mass from the forward kinematics).
 Without torques, friction and limits it is conserved: the test suite checks it.
 
 Progress. With progress=None a bar is drawn on stderr when stderr is a
-terminal (True/False force it).
+terminal (True/False force it); the C loop draws none (it is done first).
 """
 from __future__ import annotations
 
+import ctypes
 import sys
 import time
 from dataclasses import dataclass, field
@@ -60,8 +80,8 @@ import numpy as np
 
 from ..numeric.base import NumericDynamics, NumericError
 from .control import ConstantTorque
-from .dynamics import JacobianDynamics, friction_coefficients
 from .kinematics import Kinematics
+from .native import C_METHODS, bind, native_system, tableau
 
 METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
 LIMIT_MODES = ("stop", "clamp")
@@ -89,6 +109,7 @@ class SimulationResult:
     controller: str = "none"
     robot_name: str = ""
     method: str = "RK45"
+    engine: str = "c"                   # "c", "scipy+c" or "scipy" (see the module docstring)
     nfev: int = 0
     wall_time: float = 0.0
 
@@ -140,6 +161,47 @@ class _Plant:
         return num.mass_matrix(q), num.coriolis(q, qd) + num.gravity(q)
 
 
+def plant_model(robot, values=None):
+    """The simulator's model of a robot: compiled C, or the NumPy kernels without a compiler.
+
+    Compiled libraries are cached on disk (robodyn.codegen) and, within a process,
+    here: the same robot and values give the same object.
+    """
+    import warnings
+    key = (id(robot), tuple(sorted((str(k), float(v)) for k, v in (values or {}).items())))
+    hit = _PLANTS.get(key)
+    if hit is not None and hit[0] is robot:
+        return hit[1]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)     # no compiler: NumPy, said below
+        model = robot.compile(values)
+    _PLANTS[key] = (robot, model)
+    if len(_PLANTS) > 64:
+        _PLANTS.pop(next(iter(_PLANTS)))
+    return model
+
+
+_PLANTS: dict = {}
+
+
+def friction_coefficients(numeric):
+    """(viscous, coulomb) per joint of b(q̇) = F_v q̇ + F_c sign(q̇), read off `numeric`.
+
+    From the model's chain when it has one (compiled and NumPy models), otherwise
+    probed: b(1) = F_v + F_c and b(2) = 2 F_v + F_c per joint.
+    """
+    chain = getattr(numeric, "chain", None)
+    if chain is not None and hasattr(chain, "viscous"):
+        return np.array(chain.viscous, dtype=float), np.array(chain.coulomb, dtype=float)
+    kin = getattr(numeric, "kinematics", None)
+    if isinstance(kin, Kinematics):
+        return kin.viscous.copy(), kin.coulomb.copy()
+    one = np.ones(numeric.n)
+    b1 = np.asarray(numeric.friction(one), dtype=float)
+    b2 = np.asarray(numeric.friction(2 * one), dtype=float)
+    return b2 - b1, 2 * b1 - b2
+
+
 def _robot_of(numeric):
     robot = getattr(numeric, "robot", None)
     if robot is None and hasattr(numeric, "model"):
@@ -157,14 +219,25 @@ def _setup_models(robot_or_numeric, values):
             if robot is None:
                 raise NumericError("the numeric model does not say which robot it is "
                                    "(no .robot); pass the Robot instead")
-            kin = Kinematics(robot, values if values is not None
-                             else getattr(numeric, "values", None))
+            kin = _kinematics(robot, values if values is not None
+                              else getattr(numeric, "values", None))
         return numeric, kin
     if isinstance(robot_or_numeric, (str, Path)):
         from .. import load
         robot_or_numeric = load(robot_or_numeric)
-    numeric = JacobianDynamics(robot_or_numeric, values)
-    return numeric, numeric.kinematics
+    return plant_model(robot_or_numeric, values), _kinematics(robot_or_numeric, values)
+
+
+def _kinematics(robot, values):
+    """Kinematics of the robot (frames, centres of mass: the potential energy), cached."""
+    key = ("kinematics", id(robot), tuple(sorted((str(k), float(v))
+                                                 for k, v in (values or {}).items())))
+    hit = _PLANTS.get(key)
+    if hit is not None and hit[0] is robot:
+        return hit[1]
+    kin = Kinematics(robot, values)
+    _PLANTS[key] = (robot, kin)
+    return kin
 
 
 def _joint_limits(joint_limits, names):
@@ -231,7 +304,7 @@ def simulate(robot_or_numeric, controller=None, duration: float = 1.0, rate: flo
              torque_limits=None, joint_limits=None, limit_mode: str = "stop",
              friction: bool = True, friction_epsilon: float | None = DEFAULT_FRICTION_EPSILON,
              values=None, progress: bool | None = None, max_step: float = np.inf,
-             max_events: int = 1000) -> SimulationResult:
+             max_events: int = 1000, engine: str = "auto") -> SimulationResult:
     """Integrate the arm's motion under `controller` for `duration` seconds.
 
     robot_or_numeric: a Robot (numeric values from the file, overridden by
@@ -244,6 +317,8 @@ def simulate(robot_or_numeric, controller=None, duration: float = 1.0, rate: flo
     torque_limits: |τ_i| ≤ limit (one number or one per joint).
     joint_limits, limit_mode ("stop" | "clamp"), friction, friction_epsilon,
       progress: see the module docstring.
+    engine: "auto" (C where it can, see the module docstring) or "scipy" (solve_ivp
+      with the controller in Python, whatever the plant).
     """
     from scipy.integrate import solve_ivp
     wall0 = time.perf_counter()
@@ -255,6 +330,8 @@ def simulate(robot_or_numeric, controller=None, duration: float = 1.0, rate: flo
         raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     if limit_mode not in LIMIT_MODES:
         raise ValueError(f"limit_mode must be 'stop' or 'clamp', got {limit_mode!r}")
+    if engine not in ("auto", "scipy"):
+        raise ValueError(f"engine must be 'auto' or 'scipy', got {engine!r}")
     duration, rate = float(duration), float(rate)
     if not (np.isfinite(duration) and duration > 0):
         raise ValueError(f"duration must be positive, got {duration}")
@@ -317,6 +394,37 @@ def simulate(robot_or_numeric, controller=None, duration: float = 1.0, rate: flo
             tau = np.clip(tau, -tau_max, tau_max)
         return tau
 
+    # the C loops: the whole integration (explicit methods, no clamped joints), or the
+    # right-hand side for SciPy's stiff methods; None where something runs in Python
+    system = keep = None
+    if engine == "auto":
+        system, keep, _ = native_system(numeric, controller, tau_max=tau_max, lo=lo, hi=hi,
+                                        Fv=Fv, Fc=Fc, eps=eps)
+    clamps = limit_mode == "clamp" and bool(np.any(np.isfinite(lo)) or np.any(np.isfinite(hi)))
+    grid = np.arange(int(np.floor(duration * rate + 1e-9)) + 1) / rate
+    grid = grid[grid <= duration * (1 + 1e-12)]
+    if system is not None and method in C_METHODS and not clamps:
+        lib = bind(numeric.c_library)
+        t, Y, status, message, events, nfev = _run_native(
+            lib, system, method, grid, np.concatenate((q0, qd0, z0)), duration, rtol, atol,
+            max_step, names, lo, hi)
+        tau = np.empty((len(t), n))
+        if len(t):
+            lib.rd_torque(ctypes.byref(system), len(t), t.ctypes.data, Y.ctypes.data,
+                          tau.ctypes.data)
+        return _result(numeric, kin, controller, t, Y, tau, n, nz, names, status, message,
+                       events, method, "c", nfev, wall0)
+    c_rhs = None
+    if system is not None:
+        lib = bind(numeric.c_library)
+        sys_ref = ctypes.byref(system)
+
+        def c_rhs(t, y):
+            y = np.ascontiguousarray(y, dtype=np.float64)
+            out = np.empty_like(y)
+            lib.rd_rhs(sys_ref, t, y.ctypes.data, out.ctypes.data)
+            return out
+
     locked: dict[int, float] = {}          # joint -> side (+1 upper, -1 lower)
     progress_bar = _Progress(duration, sys.stderr.isatty() if progress is None else progress)
 
@@ -338,6 +446,9 @@ def simulate(robot_or_numeric, controller=None, duration: float = 1.0, rate: flo
         return qdd, dict(zip(L.tolist(), lam.tolist())), f, D
 
     def rhs(t, y):
+        if c_rhs is not None and not locked:
+            progress_bar.update(t)
+            return c_rhs(t, y)
         qdd, _, _, _ = accelerations(t, y)
         qd = y[n:2 * n]
         if locked:
@@ -379,8 +490,6 @@ def simulate(robot_or_numeric, controller=None, duration: float = 1.0, rate: flo
                 evs.append(upper)
         return evs
 
-    grid = np.arange(int(np.floor(duration * rate + 1e-9)) + 1) / rate
-    grid = grid[grid <= duration * (1 + 1e-12)]
     ts, ys = [], []
     status, message, events, nfev = "done", "", [], 0
     t_now, y = 0.0, np.concatenate((q0, qd0, z0))
@@ -453,12 +562,66 @@ def simulate(robot_or_numeric, controller=None, duration: float = 1.0, rate: flo
 
     t = np.concatenate(ts) if ts else np.array([0.0])
     Y = np.vstack(ys) if ys else np.concatenate((q0, qd0, z0))[None, :]
-    q, qd = Y[:, :n], Y[:, n:2 * n]
-    tau = np.empty_like(q)
+    tau = np.empty((len(t), n))
     for m_ in range(len(t)):
         if nz:
             controller.state = Y[m_, 2 * n:]
-        tau[m_] = applied_torque(t[m_], q[m_], qd[m_])
+        tau[m_] = applied_torque(t[m_], Y[m_, :n], Y[m_, n:2 * n])
+    return _result(numeric, kin, controller, t, Y, tau, n, nz, names, status, message, events,
+                   method, "scipy+c" if c_rhs is not None else "scipy", nfev, wall0)
+
+
+_C_STATUS = {-1: "the step size became too small", -2: "the state is no longer finite",
+             -3: "too many steps", -4: "out of memory"}
+
+
+def _run_native(lib, system, method, grid, y0, duration, rtol, atol, max_step, names, lo, hi):
+    """The integration in C: (t, Y, status, message, events, nfev)."""
+    dim = y0.size
+    n = len(names)
+    tb, _ = tableau(method)
+    m = len(grid)
+    Y = np.empty((m + 1, dim))
+    count, nfev = ctypes.c_long(0), ctypes.c_long(0)
+    which, reached = ctypes.c_int(-1), ctypes.c_double(0.0)
+    event = np.empty(dim + 1)
+    y0 = np.ascontiguousarray(y0, dtype=np.float64)
+    grid = np.ascontiguousarray(grid, dtype=np.float64)
+    max_steps = 10_000_000                   # bounded work whatever the tolerances
+    code = lib.rd_integrate(ctypes.byref(system), ctypes.byref(tb), 0.0, duration,
+                            y0.ctypes.data, rtol, atol,
+                            float(max_step) if np.isfinite(max_step) else 1e300, max_steps, m,
+                            grid.ctypes.data, Y.ctypes.data, ctypes.byref(count),
+                            event.ctypes.data, ctypes.byref(which), ctypes.byref(nfev),
+                            ctypes.byref(reached))
+    k = count.value
+    t = grid[:k].copy()
+    status, message, events = "done", "", []
+    if code == 1:
+        j, side = divmod(which.value, 2)
+        kind = "upper" if side else "lower"
+        limit = hi[j] if side else lo[j]
+        t_e = float(event[0])
+        events.append({"t": t_e, "joint": names[j], "event": "hit", "limit": kind,
+                       "q": float(limit), "qd": float(event[1 + n + j])})
+        if not k or t_e > t[-1]:
+            t = np.append(t, t_e)
+            Y[k] = event[1:]
+            k += 1
+        status = "joint limit"
+        message = f"joint {names[j]} reached its {kind} limit {limit:g} at t = {t_e:.6g} s"
+    elif code < 0:
+        status = "failed"
+        message = (f"integration failed at t = {reached.value:g} s: "
+                   f"{_C_STATUS.get(code, f'error {code}')}")
+    return t, Y[:k].copy(), status, message, events, nfev.value
+
+
+def _result(numeric, kin, controller, t, Y, tau, n, nz, names, status, message, events, method,
+            engine, nfev, wall0):
+    q, qd = Y[:, :n], Y[:, n:2 * n]
+    if nz:
+        controller.state = Y[-1, 2 * n:].copy()      # as the Python path leaves it: the end
     D = np.asarray(numeric.mass_matrix(q), dtype=float)
     kinetic = 0.5 * np.einsum("mi,mij,mj->m", qd, D, qd)
     potential = kin.potential_energy(q)
@@ -472,7 +635,7 @@ def simulate(robot_or_numeric, controller=None, duration: float = 1.0, rate: flo
         controller_state=Y[:, 2 * n:].copy() if nz else None, status=status, message=message,
         events=events,
         controller=getattr(controller, "name", type(controller).__name__),
-        robot_name=kin.robot.name, method=method, nfev=nfev,
+        robot_name=kin.robot.name, method=method, engine=engine, nfev=nfev,
         wall_time=time.perf_counter() - wall0)
 
 
