@@ -325,7 +325,10 @@ def test_custom_controllers_and_csv(tmp_path):
     assert res.controller == "spring" and len(res.t) == 6
     res2 = simulate(robot, Duck(), duration=0.5, rate=10, q0=[0.2, 0.1])
     free = simulate(robot, None, duration=0.5, rate=10, q0=[0.2, 0.1])
-    np.testing.assert_array_equal(res2.q, free.q)
+    # the duck runs in SciPy, free motion in the C loop: the same method and steps, sums
+    # in another order (round-off only)
+    assert res2.engine == "scipy" and free.engine == "c"
+    np.testing.assert_allclose(res2.q, free.q, rtol=1e-12, atol=1e-14)
     path = res.to_csv(tmp_path / "t.csv")
     header = path.read_text().splitlines()[0].split(",")
     assert header == ["t", "q_theta1", "q_theta2", "qd_theta1", "qd_theta2", "tau_theta1",

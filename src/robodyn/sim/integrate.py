@@ -403,11 +403,14 @@ def simulate(robot_or_numeric, controller=None, duration: float = 1.0, rate: flo
     clamps = limit_mode == "clamp" and bool(np.any(np.isfinite(lo)) or np.any(np.isfinite(hi)))
     grid = np.arange(int(np.floor(duration * rate + 1e-9)) + 1) / rate
     grid = grid[grid <= duration * (1 + 1e-12)]
+    progress_bar = _Progress(duration, sys.stderr.isatty() if progress is None else progress)
     if system is not None and method in C_METHODS and not clamps:
         lib = bind(numeric.c_library)
         t, Y, status, message, events, nfev = _run_native(
             lib, system, method, grid, np.concatenate((q0, qd0, z0)), duration, rtol, atol,
             max_step, names, lo, hi)
+        progress_bar.update(float(t[-1]) if len(t) else 0.0)   # one bar: the loop is done
+        progress_bar.close()
         tau = np.empty((len(t), n))
         if len(t):
             lib.rd_torque(ctypes.byref(system), len(t), t.ctypes.data, Y.ctypes.data,
@@ -426,7 +429,6 @@ def simulate(robot_or_numeric, controller=None, duration: float = 1.0, rate: flo
             return out
 
     locked: dict[int, float] = {}          # joint -> side (+1 upper, -1 lower)
-    progress_bar = _Progress(duration, sys.stderr.isatty() if progress is None else progress)
 
     def accelerations(t, y):
         q, qd = y[:n], y[n:2 * n]
