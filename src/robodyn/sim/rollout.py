@@ -120,6 +120,8 @@ def rollout(robot, q0, qd0=None, *, steps: int, dt: float, tau=None, controller=
         if name not in CONTROLLERS:
             raise ValueError(f"controller kind must be one of {', '.join(CONTROLLERS)}, got {name!r}")
         kind = KIND[name]
+        if "kp" not in spec or "kd" not in spec:
+            raise ValueError(f"controller {name}: give its gains kp and kd")
         kp = _per_rollout(spec.pop("kp"), N, n, "kp")
         kd = _per_rollout(spec.pop("kd"), N, n, "kd")
         target = _per_rollout(spec.pop("target", np.zeros(n)), N, n, "target")
