@@ -49,6 +49,7 @@ COMMAND_MODULES = [
     "robodyn.cli.derive",
     "robodyn.cli.evaluate",
     "robodyn.cli.simulate",
+    "robodyn.cli.sweep",
     "robodyn.cli.codegen",
     "robodyn.cli.urdf",
 ]

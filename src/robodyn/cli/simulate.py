@@ -33,6 +33,52 @@ GAIN_KEYS = {"none": (), "pd": ("kp", "kd"), "pd-gravity": ("kp", "kd"),
 NATURAL_FREQUENCY = 10.0        # rad/s, for the default gains
 
 
+def add_simulate_options(p) -> None:
+    """The options that describe one simulation (shared with `robodyn sweep`)."""
+    p.add_argument("--duration", type=float, default=2.0, metavar="T", help="seconds (default 2)")
+    p.add_argument("--rate", type=float, default=100.0, metavar="HZ",
+                   help="output samples per second (default 100)")
+    p.add_argument("--q0", nargs="+", metavar="Q", help="initial positions (default 0)")
+    p.add_argument("--qd0", nargs="+", metavar="QD", help="initial velocities (default 0)")
+    p.add_argument("--rtol", type=float, default=1e-6)
+    p.add_argument("--atol", type=float, default=1e-8)
+    p.add_argument("--method", default="RK45", choices=METHODS,
+                   help="RK45, RK23, DOP853 run in C; Radau/BDF/LSODA (stiff friction) in "
+                        "SciPy on the C right-hand side")
+    p.add_argument("--controller", default="none", choices=CONTROLLERS)
+    p.add_argument("--trajectory", choices=KINDS, help="reference from q0 to --target")
+    p.add_argument("--target", nargs="+", metavar="Q", help="goal positions (a set-point "
+                   "without --trajectory)")
+    p.add_argument("--via", nargs="+", action="append", metavar="Q",
+                   help="a via point (n values); repeat for more")
+    p.add_argument("--via-times", nargs="+", type=float, metavar="T",
+                   help="times of the via points (default: equally spaced)")
+    p.add_argument("--move-time", type=float, metavar="T",
+                   help="duration of the move (default: 3/4 of --duration)")
+    p.add_argument("--gains", nargs="+", metavar="K=V",
+                   help="kp=.. kd=.. ki=..: one number or comma-separated per joint. "
+                        "computed torque: 1/s^2, 1/s (default kp=100 kd=20); PD/PID: torque "
+                        "per rad (default from D(q0) for a 10 rad/s response)")
+    p.add_argument("--mass-scale", type=float, default=1.2, metavar="S",
+                   help="computed-torque-wrong: the model's masses x S (default 1.2)")
+    p.add_argument("--anti-windup", default="clamp", choices=["clamp", "back-calculation", "none"],
+                   help="PID integral protection (default clamp)")
+    p.add_argument("--torque", nargs="+", metavar="TAU",
+                   help="constant joint torques for --controller none (default 0)")
+    p.add_argument("--torque-limits", nargs="+", metavar="T",
+                   help="|tau| limits: one value or one per joint")
+    p.add_argument("--lower", nargs="+", metavar="Q",
+                   help="lower joint limits, one per joint ('none' for no limit)")
+    p.add_argument("--upper", nargs="+", metavar="Q",
+                   help="upper joint limits, one per joint ('none' for no limit)")
+    p.add_argument("--limit-mode", default="stop", choices=["stop", "clamp"],
+                   help="at a joint limit: end the simulation, or stop the joint there")
+    p.add_argument("--friction-eps", type=float, default=DEFAULT_FRICTION_EPSILON, metavar="E",
+                   help="Coulomb friction sign(qd) ~ tanh(qd/E) (default 0.01; 0: exact sign)")
+    p.add_argument("--no-friction", action="store_true", help="ignore the file's friction")
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
+
+
 def register(subparsers) -> None:
     s = subparsers.add_parser(
         "simulate", help="simulate the arm under a controller; CSV and PNG plots",
@@ -41,48 +87,7 @@ def register(subparsers) -> None:
     s.add_argument("robot", help="robot file (YAML) or the name of a shipped model")
     s.add_argument("-o", "--output", required=True, metavar="DIR",
                    help="output folder (created if missing)")
-    s.add_argument("--duration", type=float, default=2.0, metavar="T", help="seconds (default 2)")
-    s.add_argument("--rate", type=float, default=100.0, metavar="HZ",
-                   help="output samples per second (default 100)")
-    s.add_argument("--q0", nargs="+", metavar="Q", help="initial positions (default 0)")
-    s.add_argument("--qd0", nargs="+", metavar="QD", help="initial velocities (default 0)")
-    s.add_argument("--rtol", type=float, default=1e-6)
-    s.add_argument("--atol", type=float, default=1e-8)
-    s.add_argument("--method", default="RK45", choices=METHODS,
-                   help="RK45, RK23, DOP853 run in C; Radau/BDF/LSODA (stiff friction) in "
-                        "SciPy on the C right-hand side")
-    s.add_argument("--controller", default="none", choices=CONTROLLERS)
-    s.add_argument("--trajectory", choices=KINDS, help="reference from q0 to --target")
-    s.add_argument("--target", nargs="+", metavar="Q", help="goal positions (a set-point "
-                   "without --trajectory)")
-    s.add_argument("--via", nargs="+", action="append", metavar="Q",
-                   help="a via point (n values); repeat for more")
-    s.add_argument("--via-times", nargs="+", type=float, metavar="T",
-                   help="times of the via points (default: equally spaced)")
-    s.add_argument("--move-time", type=float, metavar="T",
-                   help="duration of the move (default: 3/4 of --duration)")
-    s.add_argument("--gains", nargs="+", metavar="K=V",
-                   help="kp=.. kd=.. ki=..: one number or comma-separated per joint. "
-                        "computed torque: 1/s^2, 1/s (default kp=100 kd=20); PD/PID: torque "
-                        "per rad (default from D(q0) for a 10 rad/s response)")
-    s.add_argument("--mass-scale", type=float, default=1.2, metavar="S",
-                   help="computed-torque-wrong: the model's masses x S (default 1.2)")
-    s.add_argument("--anti-windup", default="clamp", choices=["clamp", "back-calculation", "none"],
-                   help="PID integral protection (default clamp)")
-    s.add_argument("--torque", nargs="+", metavar="TAU",
-                   help="constant joint torques for --controller none (default 0)")
-    s.add_argument("--torque-limits", nargs="+", metavar="T",
-                   help="|tau| limits: one value or one per joint")
-    s.add_argument("--lower", nargs="+", metavar="Q",
-                   help="lower joint limits, one per joint ('none' for no limit)")
-    s.add_argument("--upper", nargs="+", metavar="Q",
-                   help="upper joint limits, one per joint ('none' for no limit)")
-    s.add_argument("--limit-mode", default="stop", choices=["stop", "clamp"],
-                   help="at a joint limit: end the simulation, or stop the joint there")
-    s.add_argument("--friction-eps", type=float, default=DEFAULT_FRICTION_EPSILON, metavar="E",
-                   help="Coulomb friction sign(qd) ~ tanh(qd/E) (default 0.01; 0: exact sign)")
-    s.add_argument("--no-friction", action="store_true", help="ignore the file's friction")
-    s.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
+    add_simulate_options(s)
     s.add_argument("--no-plots", action="store_true", help="write trajectory.csv only")
     s.add_argument("--animate", action="store_true", help="also write DIR/animation.gif")
     s.add_argument("--frames", type=int, default=60, metavar="N",
@@ -216,12 +221,10 @@ def build_controller(args, robot, numeric, values, q0):
     return control.PDGravity(numeric, kp, kd, ref), ref
 
 
-def cmd_simulate(args) -> int:
-    from ..sim.integrate import simulate
-    robot = load_robot(args.robot)
+def simulation_options(args, robot):
+    """(values, q0, qd0, torque_limits, joint_limits) of the simulate options, checked."""
     n = robot.n
     values = parse_sets(robot, args.set)
-    numeric = _models(robot, values)
     q0 = parse_vector("q0", args.q0, n, robot.joints)
     qd0 = parse_vector("qd0", args.qd0, n, robot.joints)
     q0 = np.zeros(n) if q0 is None else q0
@@ -255,6 +258,14 @@ def cmd_simulate(args) -> int:
             raise UserError(f"--q0: joint {robot.joints[k].name} = {q0[k]:g} is outside "
                             f"[{lower[k]:g}, {upper[k]:g}]")
         limits = np.column_stack((lower, upper))
+    return values, q0, qd0, torque_limits, limits
+
+
+def cmd_simulate(args) -> int:
+    from ..sim.integrate import simulate
+    robot = load_robot(args.robot)
+    values, q0, qd0, torque_limits, limits = simulation_options(args, robot)
+    numeric = _models(robot, values)
     if args.animate and args.frames < 2:
         raise UserError(f"--frames must be at least 2, got {args.frames}")
     controller, ref = build_controller(args, robot, numeric, values, q0)
@@ -380,4 +391,5 @@ def cmd_animate(args) -> int:
     return 0
 
 
-__all__ = ["register", "cmd_simulate", "cmd_animate", "build_controller", "summary"]
+__all__ = ["register", "cmd_simulate", "cmd_animate", "build_controller", "summary",
+           "add_simulate_options", "simulation_options"]
