@@ -158,3 +158,15 @@ def test_numpy_plant_without_a_compiler_gives_the_same_motion(rr):
     np.testing.assert_allclose(fast.q, kernels.q, atol=1e-8)
     drift = np.abs(fast.energy - fast.energy[0]).max()
     assert drift < 1e-7 * max(1.0, abs(fast.energy[0]))     # free motion conserves E
+
+
+def test_the_embedded_tableaux_are_scipys():
+    """The C loop's RK45/RK23 numbers (kept in robodyn.sim.native) are SciPy's."""
+    from scipy.integrate import RK23, RK45
+
+    from robodyn.sim.native import _PAIRS
+    for cls in (RK45, RK23):
+        pair = _PAIRS[cls.__name__]
+        assert pair["order"] == cls.error_estimator_order
+        for key in "CABEP":
+            np.testing.assert_array_equal(np.array(pair[key]), getattr(cls, key))

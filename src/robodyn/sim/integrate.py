@@ -320,7 +320,6 @@ def simulate(robot_or_numeric, controller=None, duration: float = 1.0, rate: flo
     engine: "auto" (C where it can, see the module docstring) or "scipy" (solve_ivp
       with the controller in Python, whatever the plant).
     """
-    from scipy.integrate import solve_ivp
     wall0 = time.perf_counter()
     numeric, kin = _setup_models(robot_or_numeric, values)
     plant = _Plant(numeric)
@@ -428,6 +427,7 @@ def simulate(robot_or_numeric, controller=None, duration: float = 1.0, rate: flo
             lib.rd_rhs(sys_ref, t, y.ctypes.data, out.ctypes.data)
             return out
 
+    from scipy.integrate import solve_ivp          # only here: its import takes a while
     locked: dict[int, float] = {}          # joint -> side (+1 upper, -1 lower)
 
     def accelerations(t, y):

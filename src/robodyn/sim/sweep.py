@@ -152,10 +152,11 @@ def check_parameter(robot, name: str, base: dict) -> None:
             if prefix == "target_" and base.get("controller", "none") == "none":
                 raise SweepError(f"parameter {name}: controller none has no target")
             return
-    symbols = {str(s) for s in robot.symbols} | {str(k) for k in robot.values}
+    symbols = {s.name for s in robot.parameters} | {str(k) for k in robot.values}
     if name not in symbols:
+        known = ", ".join(sorted(symbols)) or "none"
         raise SweepError(f"parameter {name!r}: not a gain (kp, kd, ki), mass_scale, q0_<joint>, "
-                         f"target_<joint> or a parameter of the robot ({', '.join(sorted(symbols)) or 'none'})")
+                         f"target_<joint> or a parameter of the robot ({known})")
 
 
 def combinations(params: dict, samples: int | None = None, seed: int = 0) -> list[dict]:
@@ -322,7 +323,7 @@ def sweep(robot, params: dict, *, base: dict | None = None, samples: int | None 
             if not 1 <= int(workers) <= 256:
                 raise SweepError(f"workers must be between 1 and 256, got {workers}")
             own_cluster = LocalCluster(n_workers=int(workers), threads_per_worker=1,
-                                       processes=True, dashboard_address=None)
+                                       processes=True, dashboard_address=":0")
             client = own_client = Client(own_cluster)
     bar = _Bar(len(runs), sys.stderr.isatty() if progress is None else progress)
     rows, trajs, interrupted = {}, {}, False
