@@ -24,8 +24,9 @@ LOCAL_WORLD_ALIGNED frame Jacobian, Corke's `jacob0`). Column k is
     prismatic: ω part 0,    v part z^k
 
 The link Jacobians of the book (item 3 of its method), A_i = ∂h_i/∂q and B_i
-(columns ξ_k z^k, zero beyond i), are `link_jacobians`; the mass matrix
-D = Σ m_i A_iᵀA_i + B_iᵀ I_i B_i built from them is in `robodyn.sim.dynamics`.
+(columns ξ_k z^k, zero beyond i), are `link_jacobians` (the book's mass matrix
+D = Σ m_i A_iᵀA_i + B_iᵀ I_i B_i is built from them; the simulator's plant is the
+compiled model, robodyn.sim.integrate.plant_model).
 """
 from __future__ import annotations
 
