@@ -14,8 +14,8 @@
    `mujoco.rollout` on the URDF (visual and collision tags removed, contacts and
    limits disabled, damping zeroed), with 1 thread each and then 2 each
    (MuJoCo: one MjData per thread). The two are first checked to agree.
-3. A sweep of 24 runs (PUMA 560, PID along a quintic, 5 s, DOP853 at rtol 1e-10;
-   kp x ki x kd = 4 x 3 x 2) with 1 and 2 Dask workers; the cluster is started
+3. A sweep of 24 runs (PUMA 560, computed torque along a quintic, 5 s, DOP853 at
+   rtol 1e-11; kp x kd x target of joint 1 = 4 x 3 x 2) with 1 and 2 Dask workers; the cluster is started
    and warmed up (one sweep) before the timed sweep, so the time is the runs'.
 
 Each time is the best of a few repetitions; the machine is shared, so the load
@@ -80,17 +80,38 @@ def single(repeat):
     ours()                                      # compiles (once, cached) and warms up
     t_ours, res = best(ours, repeat)
     t_peer, sol = best(peer, max(1, repeat // 2))
+    # accuracy: the free PUMA is chaotic (the wrist spins up), so trajectories at rtol 1e-8
+    # and 1e-13 part after a few seconds whatever the integrator; compare them over the
+    # first second, and the energy (conserved exactly) over all 10 s
     ref = solve_ivp(rhs, (0, 10.0), y0, method="DOP853", rtol=1e-13, atol=1e-13, t_eval=grid)
-    err_ours = np.abs(res.q - ref.y[:6].T).max()
-    err_peer = np.abs(sol.y[:6].T - ref.y[:6].T).max()
+    early = grid <= 1.0
+    err_ours = np.abs(res.q - ref.y[:6].T)[early].max()
+    err_peer = np.abs(sol.y[:6].T - ref.y[:6].T)[early].max()
+    energy = _energy(robot)
+    drift_ours = np.abs(energy(res.q, res.qd) - energy(Q0[None], np.zeros((1, 6)))).max()
+    drift_peer = np.abs(energy(sol.y[:6].T, sol.y[6:].T) - energy(Q0[None], np.zeros((1, 6)))).max()
     print("1. free PUMA 560, 10 s, RK45 rtol 1e-8 atol 1e-10, 1001 samples")
     print(f"   robodyn.simulate (C loop, {res.engine})  {t_ours * 1e3:8.1f} ms  "
-          f"{res.nfev} evaluations  max |q - q_ref| {err_ours:.2e}")
+          f"{res.nfev} evaluations  max |q - q_ref| (t <= 1 s) {err_ours:.2e}  "
+          f"max |E - E0| {drift_ours:.2e} J")
     print(f"   Pinocchio aba + solve_ivp        {t_peer * 1e3:8.1f} ms  "
-          f"{sol.nfev} evaluations  max |q - q_ref| {err_peer:.2e}")
-    print(f"   ratio: {t_peer / t_ours:.1f}x faster (goal 5x), error ratio "
-          f"{err_ours / err_peer:.2f} (<= 1: no less accurate)")
+          f"{sol.nfev} evaluations  max |q - q_ref| (t <= 1 s) {err_peer:.2e}  "
+          f"max |E - E0| {drift_peer:.2e} J")
+    print(f"   ratio: {t_peer / t_ours:.1f}x faster (goal 5x); error ratio "
+          f"{err_ours / err_peer:.2f}, energy-drift ratio {drift_ours / drift_peer:.2f} "
+          f"(<= 1: no less accurate)")
     return t_peer / t_ours
+
+
+def _energy(robot):
+    """E(q, q̇) = ½ q̇ᵀ D q̇ + P(q), the same function for both trajectories."""
+    from robodyn.sim.kinematics import Kinematics
+    num, kin = robot.compile(), Kinematics(robot)
+
+    def energy(q, qd):
+        D = num.mass_matrix(np.ascontiguousarray(q))
+        return 0.5 * np.einsum("mi,mij,mj->m", qd, D, qd) + kin.potential_energy(q)
+    return energy
 
 
 # -- 2. rollouts ---------------------------------------------------------------------
@@ -148,9 +169,10 @@ def rollouts(N, repeat):
 # -- 3. sweep -------------------------------------------------------------------------
 def sweeps():
     from dask.distributed import Client, LocalCluster
-    base = {"controller": "pid", "trajectory": "quintic", "target": [0.8, -0.3, 0.5, 0.6, -0.4, 0.7],
-            "duration": 5.0, "rate": 100, "method": "DOP853", "rtol": 1e-10, "atol": 1e-12}
-    params = {"kp": "100:400:4", "ki": "100:300:3", "kd": "20,40"}
+    base = {"controller": "computed-torque", "trajectory": "quintic",
+            "target": [0.8, -0.3, 0.5, 0.6, -0.4, 0.7], "duration": 5.0, "rate": 100,
+            "method": "DOP853", "rtol": 1e-11, "atol": 1e-13}
+    params = {"kp": "25:400:4", "kd": "10,20,40", "target_1": "0.4,0.8"}
     times, tables = {}, {}
     for workers in (1, 2):
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
@@ -163,8 +185,8 @@ def sweeps():
         client.close()
         cluster.close()
     same = tables[1].rows == tables[2].rows
-    print(f"3. sweep of {len(tables[1])} runs (PUMA 560, PID along a quintic, 5 s, DOP853 "
-          f"rtol 1e-10): 1 worker {times[1]:.2f} s, 2 workers {times[2]:.2f} s: "
+    print(f"3. sweep of {len(tables[1])} runs (PUMA 560, computed torque along a quintic, 5 s, "
+          f"DOP853 rtol 1e-11): 1 worker {times[1]:.2f} s, 2 workers {times[2]:.2f} s: "
           f"speed-up {times[1] / times[2]:.2f}x; tables identical: {same}")
     return times[1] / times[2]
 
