@@ -15,8 +15,9 @@
    limits disabled, damping zeroed), with 1 thread each and then 2 each
    (MuJoCo: one MjData per thread). The two are first checked to agree.
 3. A sweep of 24 runs (PUMA 560, computed torque along a quintic, 5 s, DOP853 at
-   rtol 1e-11; kp x kd x target of joint 1 = 4 x 3 x 2) with 1 and 2 Dask workers; the cluster is started
-   and warmed up (one sweep) before the timed sweep, so the time is the runs'.
+   rtol 1e-11; kp x kd x target of joint 1 = 4 x 3 x 2) with 1 and 2 Dask workers;
+   the cluster is started and warmed up (one sweep) before the timed sweep, so the
+   time is the runs'.
 
 Each time is the best of a few repetitions; the machine is shared, so the load
 average is printed with the results. Nothing here runs in the tests.

@@ -65,7 +65,8 @@ def test_rk4_agrees_with_mujoco_over_1000_steps(ur5):
         mujoco.mj_resetData(m, d)
         d.qpos[:], d.qvel[:] = q0[i], qd0[i]
         mujoco.mj_getState(m, d, init[i], spec)
-    state, _ = mj_rollout.rollout(m, d, init, tau, control_spec=mujoco.mjtState.mjSTATE_QFRC_APPLIED)
+    state, _ = mj_rollout.rollout(m, d, init, tau,
+                                  control_spec=mujoco.mjtState.mjSTATE_QFRC_APPLIED)
     res = robodyn.rollout(ur5, q0, qd0, steps=steps, dt=1e-3, tau=tau)
     assert res.engine == "c" and res.q.shape == (N, steps + 1, 6) and res.t.shape == (steps + 1,)
     np.testing.assert_allclose(res.q[:, 1:], state[:, :, 1:7], atol=1e-8, rtol=0)

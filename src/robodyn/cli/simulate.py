@@ -140,7 +140,7 @@ def _out_dir(path: str) -> Path:
 def _models(robot, values):
     """The plant (compiled C, or the NumPy kernels without a compiler)."""
     from ..numeric.base import NumericError
-    from ..sim.integrate import plant_model
+    from ..sim.plant import plant_model
     try:
         return plant_model(robot, values)
     except (NumericError, ValueError) as exc:

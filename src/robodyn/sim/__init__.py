@@ -12,7 +12,8 @@
     >>> rolls = robodyn.rollout(robot, q0s, steps=1000, dt=1e-3)   # (N, n) starts at once
 
 Modules: kinematics (frames, Jacobians), cartesian (τ = Jᵀ F, Λ, μ, p),
-trajectory, control, integrate (`simulate`, its loop in C), rollout
+trajectory, control, plant (the compiled model), integrate (`simulate`,
+its loop in C), rollout
 (`rollout`, batches in C), sweep (`sweep`, on Dask), native (the ctypes side
 of the C loops), plots and animate (Matplotlib; imported on use). The
 commands `robodyn simulate | sweep | animate | wrench` are in robodyn.cli.
@@ -20,8 +21,9 @@ commands `robodyn simulate | sweep | animate | wrench` are in robodyn.cli.
 from .cartesian import CartesianDynamics, joint_torques
 from .control import (PD, PID, ComputedTorque, ConstantTorque, Controller, PDGravity,
                       scaled_model, wrong_model_computed_torque)
-from .integrate import SimulationResult, plant_model, simulate
+from .integrate import SimulationResult, simulate
 from .kinematics import Kinematics
+from .plant import plant_model
 from .rollout import RolloutResult, rollout
 from .sweep import sweep
 from .trajectory import Setpoint, Trajectory, cubic, lspb, make_trajectory, quintic, via_points

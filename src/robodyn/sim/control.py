@@ -259,7 +259,7 @@ def wrong_model_computed_torque(robot, kp, kd, reference, mass_scale: float = 1.
 
     The model is the scaled robot compiled (the NumPy kernels without a compiler).
     """
-    from .integrate import plant_model
+    from .plant import plant_model
     ctl = ComputedTorque(plant_model(scaled_model(robot, mass_scale, inertia), values),
                          kp, kd, reference)
     ctl.name = "computed-torque-wrong"

@@ -39,7 +39,8 @@ from pathlib import Path
 import numpy as np
 
 from ..numeric.base import NumericDynamics
-from .integrate import DEFAULT_FRICTION_EPSILON, friction_coefficients, plant_model
+from .integrate import DEFAULT_FRICTION_EPSILON
+from .plant import friction_coefficients, plant_model
 from .native import KIND, Keep, RdRollout, bind, is_native, model_friction
 
 METHODS = ("rk4", "euler")
@@ -57,7 +58,8 @@ class RolloutResult:
 
     def __repr__(self):
         N, m, n = self.q.shape
-        return f"<RolloutResult {N} rollouts x {m - 1} steps, {n} joints, {self.method}, {self.engine}>"
+        return (f"<RolloutResult {N} rollouts x {m - 1} steps, {n} joints, {self.method}, "
+                f"{self.engine}>")
 
 
 def _plant(robot, values):
@@ -118,7 +120,8 @@ def rollout(robot, q0, qd0=None, *, steps: int, dt: float, tau=None, controller=
         spec = dict(controller)
         name = spec.pop("kind", None)
         if name not in CONTROLLERS:
-            raise ValueError(f"controller kind must be one of {', '.join(CONTROLLERS)}, got {name!r}")
+            raise ValueError(f"controller kind must be one of {', '.join(CONTROLLERS)}, "
+                             f"got {name!r}")
         kind = KIND[name]
         if "kp" not in spec or "kd" not in spec:
             raise ValueError(f"controller {name}: give its gains kp and kd")
@@ -129,7 +132,8 @@ def rollout(robot, q0, qd0=None, *, steps: int, dt: float, tau=None, controller=
             raise ValueError(f"controller: unknown keys {', '.join(sorted(spec))}")
     tau_max = None
     if torque_limits is not None:
-        tau_max = np.ascontiguousarray(np.broadcast_to(np.abs(np.asarray(torque_limits, float)), (n,)))
+        limits = np.abs(np.asarray(torque_limits, dtype=float))
+        tau_max = np.ascontiguousarray(np.broadcast_to(limits, (n,)))
     Fv, Fc = friction_coefficients(plant) if friction else (np.zeros(n), np.zeros(n))
     model_b = bool(np.any(friction_coefficients(plant)[0] != 0)
                    or np.any(friction_coefficients(plant)[1] != 0))

@@ -218,7 +218,8 @@ def run_case(source, base: dict, params: dict, index: int, keep_trajectory: bool
 
 def _simulate_case(robot, base: dict, params: dict):
     from .control import PD, PID, ComputedTorque, ConstantTorque, PDGravity, scaled_model
-    from .integrate import plant_model, simulate
+    from .integrate import simulate
+    from .plant import plant_model
     from .trajectory import Setpoint, make_trajectory
     n = robot.n
     cfg = dict(base)
