@@ -153,6 +153,7 @@ class CastChain:
         self.mass = [k(m) for m in chain.mass]
         self.h = [[k(x) for x in v] for v in chain.h]
         self.I = [mat(m) for m in chain.inertia_o]
+        self.com = [[k(x) for x in v] for v in chain.com]
         self.armature = [k(x) for x in chain.armature]
         self.viscous = [k(x) for x in chain.viscous]
         self.coulomb = [k(x) for x in chain.coulomb]
@@ -176,7 +177,7 @@ class CastChain:
     def sincos(self, i: int, qi):
         return dual_sincos(lambda x: self.kind.sincos(i, x), qi)
 
-    def joints(self, q) -> list["JointTransform"]:
+    def transforms(self, q) -> list["JointTransform"]:
         return [JointTransform(self, i, q[i]) for i in range(self.n)]
 
 

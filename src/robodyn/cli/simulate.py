@@ -290,7 +290,7 @@ def cmd_simulate(args) -> int:
     out.mkdir(parents=True, exist_ok=True)
     written = [result.to_csv(out / "trajectory.csv")]
     if not args.no_plots:
-        written += save_plots(result, out)
+        written += save_plots(result, out, robot=robot)
     if args.animate:
         from ..sim.animate import animate
         written.append(animate(_kinematics(robot, values), result.t, result.q,

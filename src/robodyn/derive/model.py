@@ -117,6 +117,12 @@ class DynamicModel:
         return DynamicModel(self.robot, self.method, sub(self.D), sub(self.C), sub(self.N),
                             sub(self.G), sub(self.b), self.derivation)
 
+    @property
+    def regressor(self) -> sp.ImmutableMatrix:
+        """Y(q, q̇, q̈) with τ = Y π exactly, π = robot.standard_parameters(numeric=False)."""
+        from .regressor import symbolic_regressor
+        return symbolic_regressor(self.robot)[2]
+
     def kinetic_energy(self) -> sp.Expr:
         qd = sp.Matrix(self.qd)
         return (qd.T * self.D * qd)[0] / 2
@@ -135,18 +141,21 @@ class DynamicModel:
         """
         return call("model.compile", self, values, **options)
 
-    def to_json(self) -> dict:
+    def to_json(self, lang: str | None = None) -> dict:
         from .export import model_to_json
-        return model_to_json(self)
+        return model_to_json(self, lang)
+
+    def check(self, answers, lang: str = "en", shorthand: bool | None = None):
+        """Check a student's answers (a mapping, YAML text or a path) against this model:
+        a CheckResult with each entry right or wrong, the expected form and a diagnosis."""
+        return call("model.check", self, answers, lang=lang, shorthand=shorthand)
 
     # -- printing ----------------------------------------------------------
     def __str__(self) -> str:
-        from ..report.terminal import model_text
-        return model_text(self)
+        return call("model.text", self)
 
     def __repr__(self) -> str:
         return f"<DynamicModel of {self.robot.name!r} by {self.method}, {self.n} joints>"
 
     def _repr_latex_(self) -> str:
-        from ..report.notation import model_latex
-        return "$\\displaystyle " + model_latex(self) + "$"
+        return "$\\displaystyle " + call("model.latex", self) + "$"
