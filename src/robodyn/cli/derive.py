@@ -5,7 +5,7 @@ import json
 import sys
 from pathlib import Path
 
-from .common import UserError, derive_model, load_robot, parse_sets
+from .common import UserError, derive_model, load_robot, parse_sets, write_files
 
 
 def register(sub) -> None:
@@ -65,6 +65,10 @@ def cmd_report(args) -> int:
         # would run to megabytes (and minutes): the recursive form reads as the recursion
         from ..derive import AUTO_LAGRANGE_MAX_JOINTS
         method = "lagrange" if robot.n <= AUTO_LAGRANGE_MAX_JOINTS else "recursive"
+    elif method in ("lagrange", "newton-euler") and robot.n > 3:
+        print(f"robodyn: note: {method} on {robot.n} joints expands every entry (thousands of "
+              "terms each; this takes a while and the report is long); --method auto shows "
+              "the recursive form and the closed forms small enough to read", file=sys.stderr)
     model = derive_model(robot, method)
     text = render(model, lang=args.lang, fmt=args.format)
     if not args.output:
@@ -75,10 +79,7 @@ def cmd_report(args) -> int:
         raise UserError(f"-o {out}: is a directory; give a file name")
     if out.exists() and not out.is_file():
         raise UserError(f"-o {out}: exists and is not a regular file")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(out.name + ".part")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(out)                      # all or nothing
+    write_files(out.parent, {out.name: text})          # all or nothing
     print(f"wrote {out}", file=sys.stderr)
     return 0
 

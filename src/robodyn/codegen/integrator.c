@@ -324,7 +324,8 @@ static double event_g(const rd_system *s, int e, const double *y)
 }
 
 /* Status: 0 done, 1 a joint limit reached (event_*), -1 step size too small,
-   -2 a non-finite state, -3 too many steps, -4 out of memory. */
+   -2 a non-finite state, -3 too many steps, -4 out of memory; on -1..-3 event_out holds
+   the time and the last accepted state. */
 int rd_integrate(const rd_system *s, const rd_tableau *tb, double t0, double t1,
                  const double *y0, double rtol, double atol, double max_step, long max_steps,
                  long m, const double *grid, double *Y, long *count, double *event_out,
@@ -473,6 +474,10 @@ int rd_integrate(const rd_system *s, const rd_tableau *tb, double t0, double t1,
         t = t_new;
         memcpy(y, y_new, dim * sizeof(double));
         memcpy(K, f_new, dim * sizeof(double));         /* FSAL */
+    }
+    if (status < 0) {                               /* where it gave up: for the message */
+        event_out[0] = t;
+        memcpy(event_out + 1, y, dim * sizeof(double));
     }
     *count = out;
     *nfev_out = nfev;

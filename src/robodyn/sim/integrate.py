@@ -71,6 +71,7 @@ terminal (True/False force it); the C loop draws none (it is done first).
 from __future__ import annotations
 
 import ctypes
+import math
 import sys
 import time
 from dataclasses import dataclass, field
@@ -366,6 +367,8 @@ def simulate(robot_or_numeric, controller=None, duration: float = 1.0, rate: flo
         if nz:
             out[2 * n:] = np.asarray(controller.state_derivative(t, y[:n], y[n:2 * n]),
                                      dtype=float).reshape(nz)
+        if not math.isfinite(sum(y.tolist()) + sum(out.tolist())):
+            _blown_up(t, y, out, names)         # the state overflowed: give up, say where
         progress_bar.update(t)
         return out
 
@@ -517,6 +520,13 @@ def _run_native(lib, system, method, grid, y0, duration, rtol, atol, max_step, n
         status = "joint limit"
         message = f"joint {names[j]} reached its {kind} limit {limit:g} at t = {t_e:.6g} s"
     elif code < 0:
+        if code in (-1, -2, -3):
+            y_last = np.ascontiguousarray(event[1:])
+            dy = np.empty_like(y_last)
+            lib.rd_rhs(ctypes.byref(system), float(event[0]), y_last.ctypes.data,
+                       dy.ctypes.data)
+            if not (np.all(np.isfinite(y_last)) and np.all(np.isfinite(dy))):
+                _blown_up(float(event[0]), y_last, dy, names)   # overflowed: say where
         status = "failed"
         message = (f"integration failed at t = {reached.value:g} s: "
                    f"{_C_STATUS.get(code, f'error {code}')}")
@@ -543,6 +553,19 @@ def _result(numeric, kin, controller, t, Y, tau, n, nz, names, status, message, 
         controller=getattr(controller, "name", type(controller).__name__),
         robot_name=kin.robot.name, method=method, engine=engine, nfev=nfev,
         wall_time=time.perf_counter() - wall0)
+
+
+def _blown_up(t, y, dy, names):
+    """NumericError naming the first non-finite (or overflowing) state or derivative."""
+    from ..numeric.base import NumericError
+    n = len(names)
+    labels = ([f"q_{m}" for m in names] + [f"qd_{m}" for m in names]
+              + [f"controller state {k + 1}" for k in range(len(y) - 2 * n)])
+    d_labels = [f"qd_{m}" for m in names] + [f"qdd_{m}" for m in names] + labels[2 * n:]
+    bad = next((labels[k] for k, v in enumerate(y) if not np.isfinite(v)), None)
+    bad = bad or next((d_labels[k] for k, v in enumerate(dy) if not np.isfinite(v)), "the state")
+    raise NumericError(f"the simulation blew up at t = {t:.6g} s: {bad} overflows double "
+                       "precision (initial velocities or torques too large?); giving up")
 
 
 def _inelastic_stop(plant, y, n, stopped):
