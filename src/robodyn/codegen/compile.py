@@ -17,6 +17,11 @@ the arithmetic instead of ctypes' few microseconds; without it every call
 goes through ctypes. Batches are one call whatever the path: the loop over
 states runs in C, on `threads` OpenMP threads for large batches.
 
+Every library also carries integrator.c, the simulator's loops (adaptive
+Runge-Kutta for `robodyn.simulate`, fixed-step batches for `robodyn.rollout`):
+it calls the model through function pointers (`CompiledDynamics.c_function`), so
+its source is the same for every model and a part of the hash.
+
 Without a working C compiler `compile_model` warns and returns the NumPy
 `RecursiveNumeric` evaluator, which has the same methods.
 """
@@ -50,7 +55,9 @@ _HERE = Path(__file__).resolve().parent
 _ALGORITHMS = _HERE.parent / "algorithms"
 # every source file whose change can change the generated code (the cache key hashes them)
 _GENERATOR_FILES = tuple(sorted(_ALGORITHMS.glob("*.py"))) + tuple(
-    _HERE / name for name in ("algorithms.py", "codemodel.py", "printers.py", "compile.py"))
+    _HERE / name for name in ("algorithms.py", "codemodel.py", "printers.py", "compile.py",
+                              "integrator.c"))
+INTEGRATOR_SOURCE = _HERE / "integrator.c"   # the simulator's loops, one more unit of the library
 
 
 class CompileError(RuntimeError):
@@ -253,6 +260,9 @@ def build_library(cm, directory: Path, module: str, cc: str, flags, openmp: bool
             path = work / f"part{k}.c"
             path.write_text(c_source(cm, PREFIX, functions=names))
             units.append((path, []))
+        path = work / "integrator.c"          # the same for every model: see integrator.c
+        shutil.copy(INTEGRATOR_SOURCE, path)
+        units.append((path, []))
         if python:
             path = work / "python.c"
             path.write_text(python_shim(cm, PREFIX, module))
@@ -369,7 +379,7 @@ def compile_model(source, values=None, *, threads: int | None = None, cache_dir=
         try:
             meta = json.loads(meta_path.read_text())
             return CompiledDynamics(lib, meta, module, threads=threads, robot=robot, chain=chain,
-                                    extra=extra)
+                                    extra=extra, values=values)
         except (OSError, ValueError, KeyError, AttributeError):
             meta = None                  # unreadable or damaged: build it again
     if meta is None:
@@ -395,7 +405,7 @@ def compile_model(source, values=None, *, threads: int | None = None, cache_dir=
         tmp.write_text(json.dumps(meta, indent=1))
         os.replace(tmp, meta_path)
     return CompiledDynamics(lib, meta, module, threads=threads, robot=robot, chain=chain,
-                            extra=extra)
+                            extra=extra, values=values)
 
 
 def _fallback(robot, values, chain, why: str):
@@ -428,8 +438,9 @@ class CompiledDynamics(NumericDynamics):
     route = "compiled"
 
     def __init__(self, library, meta: dict, module: str, threads=None, robot=None, chain=None,
-                 extra=None):
+                 extra=None, values=None):
         self.library = Path(library)
+        self.values = dict(values) if values else None     # the overrides it was built with
         self.meta = meta
         self.n = int(meta["n"])
         self.name = meta["name"]
@@ -547,6 +558,21 @@ class CompiledDynamics(NumericDynamics):
             if res is not None:
                 return res
         return self._call("forward_dynamics", q, qd, tau, out=out)
+
+    def c_function(self, name: str, batch: bool = False) -> int | None:
+        """Address of the C function robodyn_<name> (or its _batch form), None if not generated.
+
+        For the simulator's C loops (integrator.c), which call the model through pointers.
+        """
+        if name not in self._c:
+            return None
+        fn = getattr(self._lib, f"{PREFIX}{name}{'_batch' if batch else ''}")
+        return ctypes.cast(fn, ctypes.c_void_p).value
+
+    @property
+    def c_library(self):
+        """The loaded library (ctypes.CDLL): the model's functions and integrator.c's."""
+        return self._lib
 
     # -- derivatives and the regressor: a second library, compiled on the first call ------------
     def _extras(self, name):
