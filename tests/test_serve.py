@@ -94,7 +94,9 @@ def test_api_json_equals_the_command_lines(server, tmp_path):
 
 
 def test_bad_input_is_400_with_the_command_lines_message(server, tmp_path):
+    # a negative mass (and its value dropped: an unused value is an error of its own)
     bad = EXAMPLE.read_text(encoding="utf-8").replace("mass: m2", "mass: -2")
+    bad = "\n".join(line for line in bad.splitlines() if not line.strip().startswith("m2:"))
     file = tmp_path / "robot.yaml"
     file.write_text(bad, encoding="utf-8")
     cli = _cli("derive", str(file), "--json")
