@@ -26,7 +26,7 @@ import pytest
 from mpl_toolkits.mplot3d import proj3d
 
 import robodyn
-from robodyn.sim import PDGravity, JacobianDynamics, quintic, simulate
+from robodyn.sim import Kinematics, PDGravity, quintic, simulate
 from robodyn.sim.animate import Scene, animate, scene, skeleton, still
 from robodyn.sim.plots import (DPI, FIGSIZE, energy_figure, error_figure, positions_figure,
                                save_plots, torques_figure)
@@ -56,7 +56,10 @@ def with_gravity(path: Path, gravity: str, tmp_path: Path):
     text = path.read_text(encoding="utf-8")
     line = next(ln for ln in text.splitlines() if ln.startswith("gravity:"))
     out = tmp_path / f"{path.stem}_{abs(hash(gravity))}.yaml"
-    out.write_text(text.replace(line, f"gravity: {gravity}"), encoding="utf-8")
+    text = text.replace(line, f"gravity: {gravity}")
+    if "g" not in gravity:                  # a value for a name no longer used is refused
+        text = "\n".join(ln for ln in text.splitlines() if not ln.strip().startswith("g:"))
+    out.write_text(text, encoding="utf-8")
     return robodyn.load(out)
 
 
@@ -129,7 +132,7 @@ def test_the_arm_falls_down_the_screen(robot, gravity, q0, tmp_path):
     res = simulate(arm, None, duration=0.25, rate=20, q0=q0)
     sc = scene(arm, q0)
     sc.fig.canvas.draw()
-    kin = JacobianDynamics(arm).kinematics
+    kin = Kinematics(arm)
     tool = kin.tool(res.q)[:, :3, 3]
     heights = np.array([screen(sc.ax, p)[1] for p in tool])
     # a free fall of 0.25 s drops at most ½ g t² ≈ 0.31 m; the tool drops a visible part of it
@@ -199,7 +202,7 @@ def test_legend_names_everything_and_covers_nothing(name, q):
 
 def test_every_animation_frame_keeps_the_legend_clear():
     robot = robodyn.load(RR)
-    kin = JacobianDynamics(robot).kinematics
+    kin = Kinematics(robot)
     res = simulate(robot, None, duration=1.0, rate=10, q0=[0.0, 0.0])   # swings through
     pose = kin.pose(res.q)
     pts, frames, com = skeleton(kin, res.q)
@@ -218,7 +221,7 @@ def test_every_animation_frame_keeps_the_legend_clear():
 @pytest.fixture(scope="module")
 def tracking_result():
     robot = robodyn.load(RR)
-    num = JacobianDynamics(robot)
+    num = robot.compile()
     ref = quintic([0.0, 0.0], [0.9, -0.6], 1.0)
     ctl = PDGravity(num, kp=[60.0, 20.0], kd=[8.0, 2.0], reference=ref)
     return robot, simulate(num, ctl, duration=1.5, rate=50)
@@ -228,7 +231,7 @@ def tracking_result():
 def rpp_tracking():
     """R, P, P: positions in rad, m, m and efforts in N·m, N, N."""
     robot = robodyn.load(RPP)
-    num = JacobianDynamics(robot)
+    num = robot.compile()
     ref = quintic([0.0, 0.0, 0.0], [0.3, 0.2, 0.1], 0.5)
     ctl = PDGravity(num, kp=[200.0] * 3, kd=[20.0] * 3, reference=ref)
     return robot, simulate(num, ctl, duration=0.6, rate=25)
@@ -334,7 +337,7 @@ def test_gif_of_the_arm_moving(tracking_result, tmp_path):
 
 def test_skeleton_points_follow_the_chain():
     robot = robodyn.load(RR)
-    pts, frames, com = skeleton(JacobianDynamics(robot).kinematics, np.array([0.0, 0.0]))
+    pts, frames, com = skeleton(Kinematics(robot), np.array([0.0, 0.0]))
     # base, (joint 1, frame 1), (joint 2, frame 2), tool: along x at 0, 0, 0, 0.4, 0.4, 0.7
     np.testing.assert_allclose(pts[:, 0], [0, 0, 0, 0.4, 0.4, 0.7], atol=1e-15)
     assert frames.shape == (4, 4, 4)                 # frames 0, 1, 2 and the tool

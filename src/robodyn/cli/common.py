@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import math
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -101,6 +102,22 @@ def parse_force(items, order: str = "book") -> np.ndarray:
     return parse_numbers("force", items, 6)
 
 
+def finite_result(what: str, out: dict) -> dict:
+    """Every number a command prints is finite: else a UserError naming the entry."""
+    # inputs first, then the terms, the sums last: name what overflowed first
+    order = sorted(out, key=lambda k: ("tau" in k or k == "qdd", k not in ("q", "qd")))
+    for key in order:
+        value = out[key]
+        if isinstance(value, (list, tuple, float, int, np.ndarray)) and not isinstance(value, bool):
+            a = np.asarray(value)
+            if a.dtype.kind in "fc" and not np.all(np.isfinite(a)):
+                raise UserError(f"{what}: {key} overflows double precision at this state "
+                                "(inputs too large?)")
+            if a.dtype.kind == "c":
+                raise UserError(f"{what}: {key} is not real")
+    return out
+
+
 # -- deriving with progress ------------------------------------------------------
 def derive_model(robot, method: str):
     from ..derive import derive
@@ -119,3 +136,7 @@ def _progress_printer():
         if stage == "done" and elapsed > 1.0:
             print(file=sys.stderr)
     return tick
+
+
+# all-or-nothing writing lives below the command line, for the library too
+from ..outputs import OutputError, StagedOutputs, staged_outputs, write_files  # noqa: E402,F401

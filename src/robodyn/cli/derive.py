@@ -5,7 +5,7 @@ import json
 import sys
 from pathlib import Path
 
-from .common import UserError, derive_model, load_robot, parse_sets
+from .common import UserError, derive_model, load_robot, parse_sets, write_files
 
 
 def register(sub) -> None:
@@ -16,6 +16,8 @@ def register(sub) -> None:
                    help="auto (default): Lagrange-Euler up to 3 joints, Newton-Euler beyond, "
                         "kept as subexpressions (recursive) when full expansion is too large")
     d.add_argument("--json", action="store_true", help="print one JSON object (shared/spec/cli.md)")
+    d.add_argument("--lang", choices=["en", "tr"],
+                   help="the robot's name in this language where the file gives one per language")
     d.add_argument("--numeric", action="store_true", help="substitute the file's values first")
     d.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                    help="override a value (with --numeric)")
@@ -48,7 +50,7 @@ def cmd_derive(args) -> int:
                   file=sys.stderr)
     model = derive_model(robot, args.method)
     if args.json:
-        print(json.dumps(model.to_json(), indent=2, ensure_ascii=False))
+        print(json.dumps(model.to_json(args.lang), indent=2, ensure_ascii=False))
     else:
         print(model)
     return 0
@@ -63,6 +65,10 @@ def cmd_report(args) -> int:
         # would run to megabytes (and minutes): the recursive form reads as the recursion
         from ..derive import AUTO_LAGRANGE_MAX_JOINTS
         method = "lagrange" if robot.n <= AUTO_LAGRANGE_MAX_JOINTS else "recursive"
+    elif method in ("lagrange", "newton-euler") and robot.n > 3:
+        print(f"robodyn: note: {method} on {robot.n} joints expands every entry (thousands of "
+              "terms each; this takes a while and the report is long); --method auto shows "
+              "the recursive form and the closed forms small enough to read", file=sys.stderr)
     model = derive_model(robot, method)
     text = render(model, lang=args.lang, fmt=args.format)
     if not args.output:
@@ -73,10 +79,7 @@ def cmd_report(args) -> int:
         raise UserError(f"-o {out}: is a directory; give a file name")
     if out.exists() and not out.is_file():
         raise UserError(f"-o {out}: exists and is not a regular file")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(out.name + ".part")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(out)                      # all or nothing
+    write_files(out.parent, {out.name: text})          # all or nothing
     print(f"wrote {out}", file=sys.stderr)
     return 0
 

@@ -24,13 +24,60 @@ import numpy as np
 from ..sim.control import CONTROLLERS
 from ..sim.integrate import DEFAULT_FRICTION_EPSILON, METHODS
 from ..sim.trajectory import KINDS
-from .common import UserError, load_robot, parse_numbers, parse_sets, parse_vector
+from .common import (UserError, load_robot, parse_numbers, parse_sets, parse_vector,
+                     staged_outputs)
 
 STILL_SUFFIXES = (".png", ".jpg", ".jpeg", ".pdf", ".svg")
 GAIN_KEYS = {"none": (), "pd": ("kp", "kd"), "pd-gravity": ("kp", "kd"),
              "pid": ("kp", "ki", "kd"), "computed-torque": ("kp", "kd"),
              "computed-torque-wrong": ("kp", "kd")}
 NATURAL_FREQUENCY = 10.0        # rad/s, for the default gains
+
+
+def add_simulate_options(p) -> None:
+    """The options that describe one simulation (shared with `robodyn sweep`)."""
+    p.add_argument("--duration", type=float, default=2.0, metavar="T", help="seconds (default 2)")
+    p.add_argument("--rate", type=float, default=100.0, metavar="HZ",
+                   help="output samples per second (default 100)")
+    p.add_argument("--q0", nargs="+", metavar="Q", help="initial positions (default 0)")
+    p.add_argument("--qd0", nargs="+", metavar="QD", help="initial velocities (default 0)")
+    p.add_argument("--rtol", type=float, default=1e-6)
+    p.add_argument("--atol", type=float, default=1e-8)
+    p.add_argument("--method", default="RK45", choices=METHODS,
+                   help="RK45, RK23, DOP853 run in C; Radau/BDF/LSODA (stiff friction) in "
+                        "SciPy on the C right-hand side")
+    p.add_argument("--controller", default="none", choices=CONTROLLERS)
+    p.add_argument("--trajectory", choices=KINDS, help="reference from q0 to --target")
+    p.add_argument("--target", nargs="+", metavar="Q", help="goal positions (a set-point "
+                   "without --trajectory)")
+    p.add_argument("--via", nargs="+", action="append", metavar="Q",
+                   help="a via point (n values); repeat for more")
+    p.add_argument("--via-times", nargs="+", type=float, metavar="T",
+                   help="times of the via points (default: equally spaced)")
+    p.add_argument("--move-time", type=float, metavar="T",
+                   help="duration of the move (default: 3/4 of --duration)")
+    p.add_argument("--gains", nargs="+", metavar="K=V",
+                   help="kp=.. kd=.. ki=..: one number or comma-separated per joint. "
+                        "computed torque: 1/s^2, 1/s (default kp=100 kd=20); PD/PID: torque "
+                        "per rad (default from D(q0) for a 10 rad/s response)")
+    p.add_argument("--mass-scale", type=float, default=1.2, metavar="S",
+                   help="computed-torque-wrong: the model's masses x S (default 1.2)")
+    p.add_argument("--anti-windup", default="clamp", choices=["clamp", "back-calculation", "none"],
+                   help="PID integral protection (default clamp)")
+    p.add_argument("--torque", nargs="+", metavar="TAU",
+                   help="constant joint torques for --controller none (default 0)")
+    p.add_argument("--torque-limits", nargs="+", metavar="T",
+                   help="|tau| limits: one value or one per joint")
+    p.add_argument("--lower", nargs="+", metavar="Q",
+                   help="lower joint limits, one per joint ('none' for no limit)")
+    p.add_argument("--upper", nargs="+", metavar="Q",
+                   help="upper joint limits, one per joint ('none' for no limit)")
+    p.add_argument("--limit-mode", default="stop", choices=["stop", "clamp"],
+                   help="at a joint limit: end the simulation, or stop the joint there")
+    p.add_argument("--friction-eps", type=float, default=DEFAULT_FRICTION_EPSILON, metavar="E",
+                   help="Coulomb friction sign(qd) ~ tanh(qd/E) (default 0.01; 0: exact sign)")
+    p.add_argument("--no-friction", action="store_true", help="ignore the file's friction")
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
 
 
 def register(subparsers) -> None:
@@ -41,47 +88,7 @@ def register(subparsers) -> None:
     s.add_argument("robot", help="robot file (YAML) or the name of a shipped model")
     s.add_argument("-o", "--output", required=True, metavar="DIR",
                    help="output folder (created if missing)")
-    s.add_argument("--duration", type=float, default=2.0, metavar="T", help="seconds (default 2)")
-    s.add_argument("--rate", type=float, default=100.0, metavar="HZ",
-                   help="output samples per second (default 100)")
-    s.add_argument("--q0", nargs="+", metavar="Q", help="initial positions (default 0)")
-    s.add_argument("--qd0", nargs="+", metavar="QD", help="initial velocities (default 0)")
-    s.add_argument("--rtol", type=float, default=1e-6)
-    s.add_argument("--atol", type=float, default=1e-8)
-    s.add_argument("--method", default="RK45", choices=METHODS,
-                   help="solve_ivp method (Radau/BDF for stiff friction)")
-    s.add_argument("--controller", default="none", choices=CONTROLLERS)
-    s.add_argument("--trajectory", choices=KINDS, help="reference from q0 to --target")
-    s.add_argument("--target", nargs="+", metavar="Q", help="goal positions (a set-point "
-                   "without --trajectory)")
-    s.add_argument("--via", nargs="+", action="append", metavar="Q",
-                   help="a via point (n values); repeat for more")
-    s.add_argument("--via-times", nargs="+", type=float, metavar="T",
-                   help="times of the via points (default: equally spaced)")
-    s.add_argument("--move-time", type=float, metavar="T",
-                   help="duration of the move (default: 3/4 of --duration)")
-    s.add_argument("--gains", nargs="+", metavar="K=V",
-                   help="kp=.. kd=.. ki=..: one number or comma-separated per joint. "
-                        "computed torque: 1/s^2, 1/s (default kp=100 kd=20); PD/PID: torque "
-                        "per rad (default from D(q0) for a 10 rad/s response)")
-    s.add_argument("--mass-scale", type=float, default=1.2, metavar="S",
-                   help="computed-torque-wrong: the model's masses x S (default 1.2)")
-    s.add_argument("--anti-windup", default="clamp", choices=["clamp", "back-calculation", "none"],
-                   help="PID integral protection (default clamp)")
-    s.add_argument("--torque", nargs="+", metavar="TAU",
-                   help="constant joint torques for --controller none (default 0)")
-    s.add_argument("--torque-limits", nargs="+", metavar="T",
-                   help="|tau| limits: one value or one per joint")
-    s.add_argument("--lower", nargs="+", metavar="Q",
-                   help="lower joint limits, one per joint ('none' for no limit)")
-    s.add_argument("--upper", nargs="+", metavar="Q",
-                   help="upper joint limits, one per joint ('none' for no limit)")
-    s.add_argument("--limit-mode", default="stop", choices=["stop", "clamp"],
-                   help="at a joint limit: end the simulation, or stop the joint there")
-    s.add_argument("--friction-eps", type=float, default=DEFAULT_FRICTION_EPSILON, metavar="E",
-                   help="Coulomb friction sign(qd) ~ tanh(qd/E) (default 0.01; 0: exact sign)")
-    s.add_argument("--no-friction", action="store_true", help="ignore the file's friction")
-    s.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
+    add_simulate_options(s)
     s.add_argument("--no-plots", action="store_true", help="write trajectory.csv only")
     s.add_argument("--animate", action="store_true", help="also write DIR/animation.gif")
     s.add_argument("--frames", type=int, default=60, metavar="N",
@@ -132,12 +139,18 @@ def _out_dir(path: str) -> Path:
 
 
 def _models(robot, values):
+    """The plant (compiled C, or the NumPy kernels without a compiler)."""
     from ..numeric.base import NumericError
-    from ..sim.dynamics import JacobianDynamics
+    from ..sim.plant import plant_model
     try:
-        return JacobianDynamics(robot, values)
-    except NumericError as exc:
+        return plant_model(robot, values)
+    except (NumericError, ValueError) as exc:
         raise UserError(str(exc)) from None
+
+
+def _kinematics(robot, values):
+    from ..sim.kinematics import Kinematics
+    return Kinematics(robot, values)
 
 
 # -- simulate ----------------------------------------------------------------------
@@ -209,12 +222,10 @@ def build_controller(args, robot, numeric, values, q0):
     return control.PDGravity(numeric, kp, kd, ref), ref
 
 
-def cmd_simulate(args) -> int:
-    from ..sim.integrate import simulate
-    robot = load_robot(args.robot)
+def simulation_options(args, robot):
+    """(values, q0, qd0, torque_limits, joint_limits) of the simulate options, checked."""
     n = robot.n
     values = parse_sets(robot, args.set)
-    numeric = _models(robot, values)
     q0 = parse_vector("q0", args.q0, n, robot.joints)
     qd0 = parse_vector("qd0", args.qd0, n, robot.joints)
     q0 = np.zeros(n) if q0 is None else q0
@@ -248,6 +259,14 @@ def cmd_simulate(args) -> int:
             raise UserError(f"--q0: joint {robot.joints[k].name} = {q0[k]:g} is outside "
                             f"[{lower[k]:g}, {upper[k]:g}]")
         limits = np.column_stack((lower, upper))
+    return values, q0, qd0, torque_limits, limits
+
+
+def cmd_simulate(args) -> int:
+    from ..sim.integrate import simulate
+    robot = load_robot(args.robot)
+    values, q0, qd0, torque_limits, limits = simulation_options(args, robot)
+    numeric = _models(robot, values)
     if args.animate and args.frames < 2:
         raise UserError(f"--frames must be at least 2, got {args.frames}")
     controller, ref = build_controller(args, robot, numeric, values, q0)
@@ -269,23 +288,24 @@ def cmd_simulate(args) -> int:
     except ValueError as exc:
         raise UserError(str(exc)) from None
     from ..sim.plots import save_plots
-    out.mkdir(parents=True, exist_ok=True)
-    written = [result.to_csv(out / "trajectory.csv")]
-    if not args.no_plots:
-        written += save_plots(result, out, robot=robot)
-    if args.animate:
-        from ..sim.animate import animate
-        written.append(animate(numeric.kinematics, result.t, result.q, out / "animation.gif",
-                               max_frames=args.frames))
+    outputs = staged_outputs(out)                   # the csv, the plots, the GIF: all or none
+    with outputs as stage:
+        result.to_csv(stage.path("trajectory.csv"))
+        if not args.no_plots:
+            save_plots(result, stage.dir, robot=robot)
+        if args.animate:
+            from ..sim.animate import animate
+            animate(_kinematics(robot, values), result.t, result.q,
+                    stage.path("animation.gif"), max_frames=args.frames)
     print(summary(result), file=sys.stdout)
-    for path in written:
+    for path in outputs.written:
         print(f"wrote {path}", file=sys.stderr)
     return 0 if result.status != "failed" else 1
 
 
 def summary(result) -> str:
     lines = [f"{result.robot_name}: {result.controller}, {len(result.t)} samples over "
-             f"{result.t[-1]:g} s ({result.method}, {result.nfev} evaluations, "
+             f"{result.t[-1]:g} s ({result.method} in {result.engine}, {result.nfev} evaluations, "
              f"{result.wall_time:.2f} s)"]
     if result.status != "done":
         lines.append(f"  {result.status}: {result.message}")
@@ -329,8 +349,7 @@ def cmd_animate(args) -> int:
     robot = load_robot(args.robot)
     n = robot.n
     values = parse_sets(robot, args.set)
-    numeric = _models(robot, values)
-    kin = numeric.kinematics
+    kin = _kinematics(robot, values)
     out = Path(args.output)
     suffix = out.suffix.lower()
     if suffix not in STILL_SUFFIXES + (".gif",):
@@ -346,7 +365,8 @@ def cmd_animate(args) -> int:
             raise UserError("a still image needs --q (one value per joint)")
         if to is not None or args.csv:
             raise UserError("--to and --csv make a GIF: use -o out.gif")
-        still(kin, q, out, frames=not args.no_frames)
+        with staged_outputs(out.parent) as stage:
+            still(kin, q, stage.path(out.name), frames=not args.no_frames)
         print(f"wrote {out}", file=sys.stderr)
         return 0
     if not args.frames >= 2:
@@ -366,12 +386,18 @@ def cmd_animate(args) -> int:
         qs = quintic(q, to, args.duration).evaluate(t)[0]
     else:
         from ..sim.integrate import simulate
-        result = simulate(numeric, None, duration=args.duration,
-                          rate=(args.frames - 1) / args.duration, q0=q)
+        try:
+            result = simulate(_models(robot, values), None, duration=args.duration,
+                              rate=(args.frames - 1) / args.duration, q0=q)
+        except ValueError as exc:               # a singular D, a state that blew up
+            raise UserError(str(exc)) from None
         t, qs = result.t, result.q
-    animate(kin, t, qs, out, frames=not args.no_frames, max_frames=args.frames)
+    with staged_outputs(out.parent) as stage:
+        animate(kin, t, qs, stage.path(out.name), frames=not args.no_frames,
+                max_frames=args.frames)
     print(f"wrote {out}", file=sys.stderr)
     return 0
 
 
-__all__ = ["register", "cmd_simulate", "cmd_animate", "build_controller", "summary"]
+__all__ = ["register", "cmd_simulate", "cmd_animate", "build_controller", "summary",
+           "add_simulate_options", "simulation_options"]

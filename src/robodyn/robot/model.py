@@ -71,6 +71,11 @@ class Robot:
     source: str = "<memory>"
     symbols: Mapping[str, sp.Symbol] = field(default_factory=dict)
     validate: Mapping[str, bool] = field(default_factory=dict)   # checks switched off by the file
+    names: Mapping[str, str] = field(default_factory=dict)       # the name by language: {"tr": ..}
+
+    def display_name(self, lang: str | None = None) -> str:
+        """The robot's name in `lang` ("tr", "en") when the file gives one, else `name`."""
+        return self.names.get(lang, self.name) if lang else self.name
 
     # -- variables ---------------------------------------------------------
     @property
@@ -138,7 +143,7 @@ class Robot:
             table.update({k: sp.sympify(v) for k, v in self.values.items()})
         for k, v in (values or {}).items():
             sym = self.symbol(k) if isinstance(k, str) else k
-            table[sym] = sp.sympify(v)
+            table[sym] = value_expr(v)
 
         def s(e):
             return sp.sympify(e).xreplace(table) if table else e
@@ -194,6 +199,13 @@ class Robot:
         the link frame's origin) plus armature and friction where present; τ = Y π."""
         return call("robot.standard_parameters", self, values, numeric=numeric)
 
+    def base_parameters(self, values: Mapping[sp.Symbol | str, float] | None = None,
+                        exact: bool = True):
+        """The identifiable combinations π_b = K π of the standard parameters, with the base
+        regressor Y P; exact coefficients in the robot's symbols where its numbers allow
+        (see robodyn.identify.base)."""
+        return call("robot.base_parameters", self, values, exact=exact)
+
     def __str__(self) -> str:
         kinds = "".join("R" if j.type == REVOLUTE else "P" for j in self.joints)
         return f"Robot {self.name!r}: {self.n} joints ({kinds}), {self.convention} DH"
@@ -220,6 +232,20 @@ class Robot:
             body.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
         return (f"<p><b>{self.name}</b> ({self.convention} DH)</p>"
                 f"<table><tr>{head}</tr>{''.join(body)}</table>")
+
+
+def value_expr(v) -> sp.Expr:
+    """A value given for a parameter: a number, a SymPy expression, or text parsed by the
+    robot-file parser (never `sympify`, which would evaluate it)."""
+    import numbers
+    if isinstance(v, str):
+        from .expr import parse_scalar
+        return parse_scalar(v)
+    if isinstance(v, sp.Basic):
+        return v
+    if isinstance(v, numbers.Number) and not isinstance(v, bool):
+        return sp.sympify(v)
+    raise TypeError(f"a parameter value must be a number, got {type(v).__name__}")
 
 
 def joint_symbol(name: str) -> sp.Symbol:
