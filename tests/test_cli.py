@@ -1,4 +1,4 @@
-"""The command line contract (shared/spec/cli.md) and every bad input of the robot-file spec."""
+"""The command line contract (docs/cli.md) and every bad input of the robot-file format."""
 import json
 import os
 import subprocess

@@ -1,11 +1,13 @@
 """The `robodyn` command: argument parsing and exit codes only; the work is in the library.
 
-Exit status: 0 success, 2 bad input (message on stderr, no traceback, nothing written).
+Exit status: 0 success, 1 a simulation that failed, 2 bad input (message on stderr, no
+traceback, nothing written), 130 interrupted.
 """
 from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 
 from .common import EXIT_BAD_INPUT, UserError
@@ -33,10 +35,30 @@ def main(argv: list[str] | None = None) -> int:
         return 130
 
 
+# a value that starts with "-" but is a number or an expression, never an option:
+# -1, -1e6, -2.5E-3, -.5, -pi/2, -(1+2), -sqrt(2), -inf
+NEGATIVE_VALUE = re.compile(r"-(\d|\.\d|\(|pi\b|inf\b|[a-z]\w*\()", re.IGNORECASE)
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse reads `--q -1e6` as an unknown option -1e6; here such words are values."""
+
+    def _parse_optional(self, arg_string):
+        if NEGATIVE_VALUE.match(arg_string) and arg_string not in self._option_string_actions:
+            return None                     # a positional word: the value of a list option
+        return super()._parse_optional(arg_string)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="robodyn", description=(
+    from .. import __version__
+    p = Parser(prog="robodyn", description=(
         "Robot dynamics workbench: tau = D(q) qdd + C(q, qd) + G(q) + b(qd), "
-        "derived in the textbook's notation, evaluated, reported."))
+        "derived in the textbook's notation, evaluated, reported. Units are SI: "
+        "rad or m per joint type, rad/s, N·m or N, s, kg."),
+        epilog="Exit status: 0 success, 1 a simulation that failed, 2 bad input, "
+               "130 interrupted. `robodyn COMMAND --help` describes each command.")
+    p.add_argument("--version", action="version", version=f"robodyn {__version__}",
+                   help="print the version and exit")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
 
     for name in COMMAND_MODULES:

@@ -5,6 +5,7 @@ import re
 import sys
 from pathlib import Path
 
+from . import helptext
 from .common import UserError, load_robot, parse_sets
 
 LANG_CHOICES = ("c", "python", "octave", "julia")
@@ -16,14 +17,15 @@ def register(subparsers) -> None:
         description="Write inverse dynamics, mass matrix, Coriolis matrix and vector, gravity, "
                     "friction and forward dynamics as standalone source (common subexpressions "
                     "shared, the robot's numbers folded in) and print the operation counts.")
-    p.add_argument("robot", help="robot file (YAML) or the name of a shipped model")
-    p.add_argument("--lang", default="c", choices=LANG_CHOICES, help="target language (default c)")
+    p.add_argument("robot", help=helptext.ROBOT)
+    p.add_argument("--lang", default="c", choices=LANG_CHOICES,
+                   help="target language: c (default; .h and .c), python, octave (one .m "
+                        "per function) or julia")
     p.add_argument("-o", "--output", required=True, metavar="DIR",
                    help="folder to write into (created if its parent exists)")
     p.add_argument("--prefix", help="prefix of the function and file names "
                                     "(default: the model's name, e.g. puma560_)")
-    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
-                   help="override a parameter value")
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help=helptext.SET)
     p.add_argument("--route", default="auto", choices=["auto", "recursive", "symbolic"],
                    help="recursive: trace Newton-Euler / CRBA / LDL^T; symbolic: also derive the "
                         "closed form (numbers substituted) and keep, per function, the cheaper; "

@@ -5,34 +5,49 @@ import json
 import sys
 from pathlib import Path
 
+from . import helptext
 from .common import UserError, derive_model, load_robot, parse_sets
 
 
 def register(sub) -> None:
-    d = sub.add_parser("derive", help="derive the closed-form dynamic model")
-    d.add_argument("robot", help="robot file (YAML) or the name of a shipped model")
+    d = sub.add_parser(
+        "derive", help="derive the closed-form dynamic model",
+        description="Derive tau = D(q) qdd + C(q, qd) + G(q) + b(qd) in closed form and print "
+                    "D, C and G (or, with --json, every term as SymPy-readable text).")
+    d.add_argument("robot", help=helptext.ROBOT)
     d.add_argument("--method", default="auto",
                    choices=["auto", "lagrange", "newton-euler", "recursive"],
-                   help="auto (default): Lagrange-Euler up to 3 joints, Newton-Euler beyond, "
-                        "kept as subexpressions (recursive) when full expansion is too large")
-    d.add_argument("--json", action="store_true", help="print one JSON object (shared/spec/cli.md)")
-    d.add_argument("--numeric", action="store_true", help="substitute the file's values first")
+                   help=helptext.METHOD)
+    d.add_argument("--json", action="store_true",
+                   help="print one JSON object: q, qd, qdd, parameters, form, D, C, "
+                        "coriolis_matrix, G, friction, tau (see docs/cli.md)")
+    d.add_argument("--numeric", action="store_true",
+                   help="substitute the file's values (and --set) before deriving")
     d.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
-                   help="override a value (with --numeric)")
+                   help=helptext.SET + "; needs --numeric")
     d.set_defaults(run=cmd_derive)
 
-    r = sub.add_parser("report", help="write the step-by-step derivation")
-    r.add_argument("robot")
-    r.add_argument("--lang", default="en", choices=["en", "tr"])
-    r.add_argument("--format", default="md", choices=["md", "tex", "html"])
+    r = sub.add_parser(
+        "report", help="write the step-by-step derivation",
+        description="The derivation in the textbook's order and notation, as Markdown, "
+                    "LaTeX or a self-contained HTML page, in English or Turkish.")
+    r.add_argument("robot", help=helptext.ROBOT)
+    r.add_argument("--lang", default="en", choices=["en", "tr"],
+                   help="language of the text: en (English, default) or tr (Turkish)")
+    r.add_argument("--format", default="md", choices=["md", "tex", "html"],
+                   help="md (Markdown, default), tex (LaTeX document) or html "
+                        "(self-contained page, MathML)")
     r.add_argument("--method", default="auto",
-                   choices=["auto", "lagrange", "newton-euler", "recursive"])
-    r.add_argument("-o", "--output", help="output file (default: standard output)")
+                   choices=["auto", "lagrange", "newton-euler", "recursive"],
+                   help="auto (default): the textbook's Lagrange-Euler steps up to 3 joints, "
+                        "the recursive form beyond; or lagrange, newton-euler, recursive")
+    r.add_argument("-o", "--output", metavar="FILE",
+                   help="output file (default: standard output)")
     r.set_defaults(run=cmd_report)
 
-    m = sub.add_parser("models", help="list the shipped robot models")
+    m = sub.add_parser("models", help="list the shipped robot models",
+                       description="One line per shipped model: name, joints, joint types, title.")
     m.set_defaults(run=cmd_models)
-
 
 
 def cmd_derive(args) -> int:

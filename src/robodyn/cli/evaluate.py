@@ -5,44 +5,48 @@ import json
 
 import numpy as np
 
+from . import helptext
 from .common import UserError, derive_model, load_robot, parse_force, parse_sets, parse_vector
 
 
 def register(sub) -> None:
-    e = sub.add_parser("eval", help="evaluate the model on numbers")
-    e.add_argument("robot")
-    e.add_argument("--q", nargs="+", required=True, metavar="Q", help="joint positions")
-    e.add_argument("--qd", nargs="+", metavar="QD", help="joint velocities (default 0)")
+    e = sub.add_parser(
+        "eval", help="evaluate the model on numbers",
+        description="Evaluate tau, D, C, G and friction at one state with the file's values "
+                    "(overridden by --set); with --tau, solve forward dynamics for qdd.")
+    e.add_argument("robot", help=helptext.ROBOT)
+    e.add_argument("--q", nargs="+", required=True, metavar="Q", help=helptext.Q)
+    e.add_argument("--qd", nargs="+", metavar="QD", help=helptext.QD)
     acc = e.add_mutually_exclusive_group()
-    acc.add_argument("--qdd", nargs="+", metavar="QDD", help="joint accelerations (default 0)")
-    acc.add_argument("--tau", nargs="+", metavar="TAU", help="joint torques: solve forward dynamics")
-    e.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
+    acc.add_argument("--qdd", nargs="+", metavar="QDD", help=helptext.QDD)
+    acc.add_argument("--tau", nargs="+", metavar="TAU",
+                     help=helptext.TAU + ": solve forward dynamics for qdd (instead of --qdd)")
+    e.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help=helptext.SET)
     e.add_argument("--force", nargs="+", metavar="F",
-                   help="a tool wrench: also report tau_force = J^T(q) F "
-                        "(book order tx ty tz fx fy fz, see --force-order)")
+                   help=helptext.FORCE + "; also report tau_force = J(q)^T F")
     e.add_argument("--force-order", default="book", choices=["book", "conventional"],
-                   help="book: F = [tx ty tz fx fy fz] (default); conventional: [fx fy fz tx ty tz]")
+                   help=helptext.FORCE_ORDER)
     e.add_argument("--route", default="auto", choices=["auto", "symbolic", "rnea"],
-                   help="closed-form model compiled to NumPy, or numeric recursive "
-                        "Newton-Euler (auto: symbolic up to 3 joints)")
-    e.add_argument("--json", action="store_true")
+                   help="symbolic: the closed-form model compiled to NumPy; rnea: numeric "
+                        "recursive Newton-Euler; auto (default): symbolic up to 3 joints")
+    e.add_argument("--json", action="store_true", help=helptext.JSON)
     e.set_defaults(run=cmd_eval)
 
     w = sub.add_parser(
         "wrench", help="joint torques tau = J^T F of a tool wrench",
         description="tau = J(q)^T F with J the geometric Jacobian of the tool frame (base "
                     "coordinates). F = [tx ty tz fx fy fz] (book order, moment first) or "
-                    "[fx fy fz tx ty tz] (--order conventional).")
-    w.add_argument("robot")
-    w.add_argument("--q", nargs="+", required=True, metavar="Q")
-    w.add_argument("--force", nargs="+", required=True, metavar="F",
-                   help="six wrench components")
-    w.add_argument("--order", default="book", choices=["book", "conventional"])
-    w.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
-    w.add_argument("--json", action="store_true")
+                    "[fx fy fz tx ty tz] (--force-order conventional).")
+    w.add_argument("robot", help=helptext.ROBOT)
+    w.add_argument("--q", nargs="+", required=True, metavar="Q", help=helptext.Q)
+    w.add_argument("--force", nargs="+", required=True, metavar="F", help=helptext.FORCE)
+    w.add_argument("--force-order", dest="order", default="book",
+                   choices=["book", "conventional"], help=helptext.FORCE_ORDER)
+    w.add_argument("--order", dest="order", action=helptext.DeprecatedAlias,
+                   replacement="--force-order", choices=["book", "conventional"])
+    w.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help=helptext.SET)
+    w.add_argument("--json", action="store_true", help=helptext.JSON)
     w.set_defaults(run=cmd_wrench)
-
-
 
 
 def cmd_eval(args) -> int:

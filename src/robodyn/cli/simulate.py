@@ -24,6 +24,7 @@ import numpy as np
 from ..sim.control import CONTROLLERS
 from ..sim.integrate import DEFAULT_FRICTION_EPSILON, METHODS
 from ..sim.trajectory import KINDS
+from . import helptext
 from .common import UserError, load_robot, parse_numbers, parse_sets, parse_vector
 
 STILL_SUFFIXES = (".png", ".jpg", ".jpeg", ".pdf", ".svg")
@@ -38,28 +39,37 @@ def register(subparsers) -> None:
         "simulate", help="simulate the arm under a controller; CSV and PNG plots",
         description="Integrate D(q) qdd = tau - C - G - b(qd) under a controller and write "
                     "DIR/trajectory.csv (t, q_*, qd_*, tau_*, energy, qref_*) and PNG plots.")
-    s.add_argument("robot", help="robot file (YAML) or the name of a shipped model")
+    s.add_argument("robot", help=helptext.ROBOT)
     s.add_argument("-o", "--output", required=True, metavar="DIR",
                    help="output folder (created if missing)")
-    s.add_argument("--duration", type=float, default=2.0, metavar="T", help="seconds (default 2)")
+    s.add_argument("--duration", type=float, default=2.0, metavar="T",
+                   help="simulated time in s (default 2)")
     s.add_argument("--rate", type=float, default=100.0, metavar="HZ",
-                   help="output samples per second (default 100)")
-    s.add_argument("--q0", nargs="+", metavar="Q", help="initial positions (default 0)")
-    s.add_argument("--qd0", nargs="+", metavar="QD", help="initial velocities (default 0)")
-    s.add_argument("--rtol", type=float, default=1e-6)
-    s.add_argument("--atol", type=float, default=1e-8)
+                   help="output samples per second, Hz (default 100)")
+    s.add_argument("--q0", nargs="+", metavar="Q",
+                   help="initial positions, one per joint: rad or m (default 0)")
+    s.add_argument("--qd0", nargs="+", metavar="QD",
+                   help="initial velocities, one per joint: rad/s or m/s (default 0)")
+    s.add_argument("--rtol", type=float, default=1e-6, metavar="R",
+                   help="relative tolerance of the integrator (default 1e-6)")
+    s.add_argument("--atol", type=float, default=1e-8, metavar="A",
+                   help="absolute tolerance of the integrator, in the state's units "
+                        "(rad, m, rad/s, m/s; default 1e-8)")
     s.add_argument("--method", default="RK45", choices=METHODS,
                    help="solve_ivp method (Radau/BDF for stiff friction)")
-    s.add_argument("--controller", default="none", choices=CONTROLLERS)
+    s.add_argument("--controller", default="none", choices=CONTROLLERS,
+                   help="none (default: --torque or free motion), pd, pd-gravity (PD + G(q)), "
+                        "pid, computed-torque, computed-torque-wrong (model masses x "
+                        "--mass-scale)")
     s.add_argument("--trajectory", choices=KINDS, help="reference from q0 to --target")
-    s.add_argument("--target", nargs="+", metavar="Q", help="goal positions (a set-point "
-                   "without --trajectory)")
+    s.add_argument("--target", nargs="+", metavar="Q", help="goal positions, rad or m (a "
+                   "set-point without --trajectory)")
     s.add_argument("--via", nargs="+", action="append", metavar="Q",
-                   help="a via point (n values); repeat for more")
+                   help="a via point, one value per joint (rad or m); repeat for more")
     s.add_argument("--via-times", nargs="+", type=float, metavar="T",
-                   help="times of the via points (default: equally spaced)")
+                   help="times of the via points in s (default: equally spaced)")
     s.add_argument("--move-time", type=float, metavar="T",
-                   help="duration of the move (default: 3/4 of --duration)")
+                   help="duration of the move in s (default: 3/4 of --duration)")
     s.add_argument("--gains", nargs="+", metavar="K=V",
                    help="kp=.. kd=.. ki=..: one number or comma-separated per joint. "
                         "computed torque: 1/s^2, 1/s (default kp=100 kd=20); PD/PID: torque "
@@ -69,19 +79,21 @@ def register(subparsers) -> None:
     s.add_argument("--anti-windup", default="clamp", choices=["clamp", "back-calculation", "none"],
                    help="PID integral protection (default clamp)")
     s.add_argument("--torque", nargs="+", metavar="TAU",
-                   help="constant joint torques for --controller none (default 0)")
+                   help="constant joint torques for --controller none: N·m or N per joint "
+                        "(default 0)")
     s.add_argument("--torque-limits", nargs="+", metavar="T",
-                   help="|tau| limits: one value or one per joint")
+                   help="|tau| limits in N·m or N: one value or one per joint")
     s.add_argument("--lower", nargs="+", metavar="Q",
-                   help="lower joint limits, one per joint ('none' for no limit)")
+                   help="lower joint limits, rad or m, one per joint ('none' for no limit)")
     s.add_argument("--upper", nargs="+", metavar="Q",
-                   help="upper joint limits, one per joint ('none' for no limit)")
+                   help="upper joint limits, rad or m, one per joint ('none' for no limit)")
     s.add_argument("--limit-mode", default="stop", choices=["stop", "clamp"],
                    help="at a joint limit: end the simulation, or stop the joint there")
     s.add_argument("--friction-eps", type=float, default=DEFAULT_FRICTION_EPSILON, metavar="E",
-                   help="Coulomb friction sign(qd) ~ tanh(qd/E) (default 0.01; 0: exact sign)")
+                   help="Coulomb friction sign(qd) ~ tanh(qd/E), E in rad/s or m/s "
+                        "(default 0.01; 0: exact sign)")
     s.add_argument("--no-friction", action="store_true", help="ignore the file's friction")
-    s.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
+    s.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help=helptext.SET)
     s.add_argument("--no-plots", action="store_true", help="write trajectory.csv only")
     s.add_argument("--animate", action="store_true", help="also write DIR/animation.gif")
     s.add_argument("--frames", type=int, default=60, metavar="N",
@@ -92,16 +104,19 @@ def register(subparsers) -> None:
         "animate", help="picture of the arm (PNG) or a GIF of it moving",
         description="out.png: the arm at --q. out.gif: the arm moving from --q to --to "
                     "(quintic), along a simulation's --csv, or falling freely from --q.")
-    a.add_argument("robot")
-    a.add_argument("--q", nargs="+", metavar="Q", help="configuration (start for a GIF)")
-    a.add_argument("--to", nargs="+", metavar="Q", help="GIF: move to this configuration")
+    a.add_argument("robot", help=helptext.ROBOT)
+    a.add_argument("--q", nargs="+", metavar="Q",
+                   help="configuration (the start of a GIF), one per joint: rad or m")
+    a.add_argument("--to", nargs="+", metavar="Q",
+                   help="GIF: move to this configuration (rad or m per joint)")
     a.add_argument("--csv", metavar="FILE", help="GIF: the q_* columns of a trajectory.csv")
     a.add_argument("--duration", type=float, default=2.0, metavar="T",
-                   help="GIF length in seconds for --to or free motion (default 2)")
+                   help="GIF length in s for --to or free motion (default 2)")
     a.add_argument("--frames", type=int, default=40, metavar="N", help="GIF frames (default 40)")
     a.add_argument("--no-frames", action="store_true", help="do not draw the link frames")
-    a.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
-    a.add_argument("-o", "--output", required=True, metavar="FILE", help="out.png or out.gif")
+    a.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help=helptext.SET)
+    a.add_argument("-o", "--output", required=True, metavar="FILE",
+                   help="out.png (or .jpg, .pdf, .svg: a still image) or out.gif (an animation)")
     a.set_defaults(run=cmd_animate)
 
 

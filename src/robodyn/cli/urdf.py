@@ -13,7 +13,7 @@ def register(subparsers) -> None:
         description="Convert the serial chain of a URDF file to an equivalent robot file: "
                     "modified DH rows on the joint axes, fixed joints merged into their links, "
                     "gravity (0, 0, -9.81) of the URDF root frame expressed in frame 0.")
-    p.add_argument("urdf", help="URDF file")
+    p.add_argument("urdf", help="the URDF file to convert (lengths in m, masses in kg)")
     p.add_argument("-o", "--output", metavar="OUT.yaml",
                    help="robot file to write (default: standard output)")
     p.add_argument("--tip", metavar="LINK",

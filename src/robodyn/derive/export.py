@@ -1,4 +1,4 @@
-"""DynamicModel -> the JSON object of `robodyn derive --json` (shared/spec/cli.md)."""
+"""DynamicModel -> the JSON object of `robodyn derive --json` (docs/cli.md)."""
 from __future__ import annotations
 
 import sympy as sp
