@@ -15,7 +15,7 @@ per link), and the 7-joint Franka Panda (modified DH, Gaz et al. 2019).
   stopped at the limit.
 - Corke's toolbox (roboticstoolbox-python): `rne` with SymPy symbols (τ only,
   unsimplified); it has a symbolic PUMA model but no symbolic Panda.
-SymPyBotics (not on PyPI) is quoted from shared/docs/field-notes.md: ~12 s
+SymPyBotics (not on PyPI) is quoted from an earlier measurement: ~12 s
 for the symbolic-inertia PUMA 560 model on this kind of machine.
 """
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """The book's worked examples, reproduced symbolically.
 
 Expected values are the book's printed results (examples 1.5.1, 1.5.2), with
-the errata in shared/docs/textbook-notes.md applied, typed in by hand here.
+the errata (found by re-deriving the examples by hand) applied, typed in here.
 Each difference must simplify to zero with SymPy's own simplifier.
 """
 from pathlib import Path
