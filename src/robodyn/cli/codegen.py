@@ -22,7 +22,7 @@ def register(subparsers) -> None:
                    help="target language: c (default; .h and .c), python, octave (one .m "
                         "per function) or julia")
     p.add_argument("-o", "--output", required=True, metavar="DIR",
-                   help="folder to write into (created if its parent exists)")
+                   help="folder to write into (created if missing)")
     p.add_argument("--prefix", help="prefix of the function and file names "
                                     "(default: the model's name, e.g. puma560_)")
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help=helptext.SET)
