@@ -158,3 +158,50 @@ def test_unknown_dash_words_are_still_options(capsys):
         main(["eval", RR, "--q", "0", "0", "--bogus"])
     assert exc.value.code == 2
     assert "--bogus" in capsys.readouterr().err
+
+
+# -- the documentation follows the parser ------------------------------------------
+DOCS = ROOT / "docs"
+
+
+def cli_doc_sections() -> dict[str, str]:
+    text = (DOCS / "cli.md").read_text(encoding="utf-8")
+    parts = re.split(r"^## robodyn ([\w-]+)\s*$", text, flags=re.M)
+    return dict(zip(parts[1::2], parts[2::2]))
+
+
+def test_every_command_and_option_is_in_docs_cli():
+    sections = cli_doc_sections()
+    parser = build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    for name, p in sub.choices.items():
+        assert name in sections, f"docs/cli.md has no section '## robodyn {name}'"
+        for action in options(p):
+            if isinstance(action, DeprecatedAlias) or not action.option_strings:
+                continue
+            assert any(f"`{o}" in sections[name] or f"{o} " in sections[name]
+                       for o in action.option_strings), \
+                f"docs/cli.md, robodyn {name}: option {action.option_strings[-1]} not described"
+    assert "--version" in (DOCS / "cli.md").read_text(encoding="utf-8")
+
+
+def test_nothing_points_outside_the_repository():
+    """A clone has no ../shared: the documentation lives in docs/."""
+    offenders = []
+    files = [p for p in ROOT.iterdir() if p.is_file()]
+    for folder in ("src", "tests", "docs", "examples", "bench"):
+        files += (ROOT / folder).rglob("*")
+    for path in files:
+        if (path.is_dir() or path.suffix not in (".py", ".md", ".yaml", ".toml", ".txt", "")
+                or path.name == "test_cli_help.py"):
+            continue
+        try:
+            text = path.read_text(encoding="utf-8")
+        except (UnicodeDecodeError, OSError):
+            continue
+        if "../shared" in text or "shared/spec" in text or "shared/docs" in text:
+            offenders.append(str(path.relative_to(ROOT)))
+    assert offenders == []
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    for doc in ("docs/robot-file.md", "docs/cli.md", "docs/python-api.md"):
+        assert f"]({doc})" in readme and (ROOT / doc).is_file()
