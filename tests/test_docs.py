@@ -64,4 +64,7 @@ def test_derive_json_example_keys_are_derives(capsys):
     for key in ("robot", "method", "convention", "q", "qd", "qdd", "parameters", "form",
                 "friction"):
         assert out[key] == shown[key], key
-    assert out["D"][0][0] == shown["D"][0][0] and out["G"][0] == shown["G"][0]
+    names = {k: sp.Symbol(k) for k in out["q"] + out["qd"] + out["parameters"]}
+    for got, doc in ((out["D"][0][0], shown["D"][0][0]), (out["C"][0], shown["C"][0]),
+                     (out["G"][0], shown["G"][0])):
+        assert sp.expand(sp.sympify(got, locals=names) - sp.sympify(doc, locals=names)) == 0

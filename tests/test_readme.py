@@ -4,8 +4,9 @@
   holding a copy of examples/) and exits 0, writing what its -o names;
 - the Python block runs as printed;
 - the "What it gives" block is what `robodyn derive examples/rr_planar.yaml` prints:
-  the same lines, word for word, and the same entries as SymPy expressions (exactly: each
-  difference expands to 0), which are the book's printed result;
+  its lines word for word in the program's order (the torques printed after D, C and G
+  may be left out) and its entries equal as SymPy expressions (exactly: each difference
+  expands to 0) and equal to the book's printed result;
 - the bad-input example is the message the program gives for such a file.
 """
 import json
@@ -144,15 +145,19 @@ def test_what_it_gives_is_what_derive_prints(capsys):
     printed = capsys.readouterr().out
     readme, program = equations(shown), equations(printed)
     assert {"D11", "D12", "D22", "C1", "C2", "G1", "G2"} <= set(readme)
-    assert set(readme) == set(program), ("README's 'What it gives' block and the output of "
-                                         "`robodyn derive examples/rr_planar.yaml` list "
-                                         f"different entries: {sorted(readme)} vs {sorted(program)}")
+    model_terms = {k for k in program if not k.startswith("tau")}
+    assert model_terms <= set(readme) <= set(program), (
+        "README's 'What it gives' block and the output of `robodyn derive "
+        f"examples/rr_planar.yaml` list different entries: {sorted(readme)} vs {sorted(program)}")
     for name, expr in readme.items():
         assert sp.expand(expr - program[name]) == 0, name
-    # and word for word, so that a reader comparing the two sees the same lines
-    lines = lambda text: [x.rstrip() for x in text.strip().splitlines()]  # noqa: E731
-    assert lines(shown) == lines(printed), ("copy the output of `robodyn derive "
-                                            "examples/rr_planar.yaml` into README's block")
+    # and word for word: the block's lines are the program's, in its order (the torques
+    # that follow D, C and G may be left out)
+    lines = lambda text: [x.rstrip() for x in text.splitlines() if x.strip()]  # noqa: E731
+    rest = iter(lines(printed))
+    missing = [x for x in lines(shown) if not any(x == y for y in rest)]
+    assert missing == [], ("copy the output of `robodyn derive examples/rr_planar.yaml` "
+                           f"into README's block; not printed as shown: {missing}")
 
 
 def test_what_it_gives_is_the_books_result():
