@@ -5,13 +5,13 @@ import re
 import sys
 from pathlib import Path
 
-from . import helptext
 from .common import UserError, load_robot, parse_sets
 
 LANG_CHOICES = ("c", "python", "octave", "julia")
 
 
 def register(subparsers) -> None:
+    from . import helptext       # one wording of the shared help texts
     p = subparsers.add_parser(
         "codegen", help="generate standalone C, Python, Octave or Julia code of the dynamics",
         description="Write inverse dynamics, mass matrix, Coriolis matrix and vector, gravity, "

@@ -5,11 +5,11 @@ import json
 import sys
 from pathlib import Path
 
-from . import helptext
 from .common import UserError, derive_model, load_robot, parse_sets
 
 
 def register(sub) -> None:
+    from . import helptext       # one wording of the shared help texts
     d = sub.add_parser(
         "derive", help="derive the closed-form dynamic model",
         description="Derive tau = D(q) qdd + C(q, qd) + G(q) + b(qd) in closed form and print "

@@ -5,11 +5,11 @@ import json
 
 import numpy as np
 
-from . import helptext
 from .common import UserError, derive_model, load_robot, parse_force, parse_sets, parse_vector
 
 
 def register(sub) -> None:
+    from . import helptext       # one wording of the shared help texts
     e = sub.add_parser(
         "eval", help="evaluate the model on numbers",
         description="Evaluate tau, D, C, G and friction at one state with the file's values "

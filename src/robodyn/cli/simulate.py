@@ -24,7 +24,6 @@ import numpy as np
 from ..sim.control import CONTROLLERS
 from ..sim.integrate import DEFAULT_FRICTION_EPSILON, METHODS
 from ..sim.trajectory import KINDS
-from . import helptext
 from .common import UserError, load_robot, parse_numbers, parse_sets, parse_vector
 
 STILL_SUFFIXES = (".png", ".jpg", ".jpeg", ".pdf", ".svg")
@@ -35,6 +34,7 @@ NATURAL_FREQUENCY = 10.0        # rad/s, for the default gains
 
 
 def register(subparsers) -> None:
+    from . import helptext       # one wording of the shared help texts
     s = subparsers.add_parser(
         "simulate", help="simulate the arm under a controller; CSV and PNG plots",
         description="Integrate D(q) qdd = tau - C - G - b(qd) under a controller and write "
