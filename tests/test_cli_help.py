@@ -174,14 +174,18 @@ def test_every_command_and_option_is_in_docs_cli():
     sections = cli_doc_sections()
     parser = build_parser()
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    missing = []
     for name, p in sub.choices.items():
-        assert name in sections, f"docs/cli.md has no section '## robodyn {name}'"
+        if name not in sections:
+            missing.append(f"a section '## robodyn {name}'")
+            continue
         for action in options(p):
             if isinstance(action, DeprecatedAlias) or not action.option_strings:
                 continue
-            assert any(f"`{o}" in sections[name] or f"{o} " in sections[name]
-                       for o in action.option_strings), \
-                f"docs/cli.md, robodyn {name}: option {action.option_strings[-1]} not described"
+            if not any(f"`{o}" in sections[name] or f"{o} " in sections[name]
+                       for o in action.option_strings):
+                missing.append(f"robodyn {name} {action.option_strings[-1]}")
+    assert missing == [], f"docs/cli.md does not describe: {', '.join(missing)}"
     assert "--version" in (DOCS / "cli.md").read_text(encoding="utf-8")
 
 
@@ -201,7 +205,7 @@ def test_nothing_points_outside_the_repository():
             continue
         if "../shared" in text or "shared/spec" in text or "shared/docs" in text:
             offenders.append(str(path.relative_to(ROOT)))
-    assert offenders == []
+    assert offenders == [], f"these point to ../shared, which a clone does not have: {offenders}"
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
     for doc in ("docs/robot-file.md", "docs/cli.md", "docs/python-api.md"):
         assert f"]({doc})" in readme and (ROOT / doc).is_file()
