@@ -68,3 +68,45 @@ def test_derive_json_example_keys_are_derives(capsys):
     for got, doc in ((out["D"][0][0], shown["D"][0][0]), (out["C"][0], shown["C"][0]),
                      (out["G"][0], shown["G"][0])):
         assert sp.expand(sp.sympify(got, locals=names) - sp.sympify(doc, locals=names)) == 0
+
+
+# the robot file behind each error message docs/robot-file.md shows (as arm.yaml)
+BAD_FILES = {
+    "unknown key 'lenght'": "joints:\n  - {type: revolute, link: {mass: 1}, lenght: 2}\n",
+    "unknown joint type": "joints:\n  - {type: spherical, link: {mass: 1}}\n",
+    "expected 3 values": "joints:\n  - {type: revolute, link: {mass: 1, com: [1, 2]}}\n",
+    "cannot parse": "joints:\n  - {type: revolute, a: 'l1 +', link: {mass: 1}}\n",
+    "negative mass": "joints:\n  - {type: revolute, link: {mass: -1}}\n",
+    "not symmetric": "joints:\n  - {type: revolute, link: {mass: 1, inertia: "
+                     "[[1, 0.5, 0], [0, 1, 0], [0, 0, 1]]}}\n",
+    "positive semi-definite": "joints:\n  - {type: revolute, link: {mass: 1, "
+                              "inertia: [1, -1, 1]}}\n",
+    "is its variable": "joints:\n  - {name: t1, type: revolute, theta: 0.3, link: {mass: 1}}\n",
+    "DH constants": "joints:\n  - {name: t1, type: revolute, link: {mass: 1}}\n"
+                    "  - {name: t2, type: revolute, a: t1, link: {mass: 1}}\n",
+    "tool: must be constant": "joints:\n  - {type: revolute, link: {mass: 1}}\n"
+                              "tool: {xyz: [q1, 0, 0]}\n",
+    "duplicate joint name": "joints:\n  - {name: a, type: revolute, link: {mass: 1}}\n"
+                            "  - {name: a, type: revolute, link: {mass: 1}}\n",
+    "expected a number": "joints:\n  - {type: revolute, link: {mass: m}}\nvalues: {m: x}\n",
+    "unknown convention": "convention: craig\njoints:\n  - {type: revolute, link: {mass: 1}}\n",
+    "invalid YAML": "joints: [ {type: revolute\n",
+}
+
+
+def test_robot_file_error_examples_are_the_programs(tmp_path, monkeypatch, capsys):
+    text = (DOCS / "robot-file.md").read_text(encoding="utf-8")
+    section = text[text.index("## Checks and error messages"):]
+    shown = [line for line in blocks_of(section)[1].splitlines() if line.strip()]
+    monkeypatch.chdir(tmp_path)
+    assert len(shown) == len(BAD_FILES)
+    for line in shown:
+        key = next(k for k in BAD_FILES if k in line)
+        Path("arm.yaml").write_text(BAD_FILES[key], encoding="utf-8")
+        assert main(["derive", "arm.yaml"]) == 2
+        assert capsys.readouterr().err.strip() == line, "docs/robot-file.md shows a message " \
+            "the program does not print; copy the program's"
+
+
+def blocks_of(text: str) -> list[str]:
+    return re.findall(r"^```\w*\n(.*?)^```", text, flags=re.S | re.M)
