@@ -66,11 +66,14 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-# each command module has register(subparsers); its commands raise UserError for bad input
+# each command module has register(subparsers); its commands raise UserError for bad input.
+# The web front end, a layer above the command line, contributes its `serve` command by name.
 COMMAND_MODULES = [
     "robodyn.cli.derive",
     "robodyn.cli.evaluate",
     "robodyn.cli.simulate",
     "robodyn.cli.codegen",
     "robodyn.cli.urdf",
+    "robodyn.cli.check",
+    "robodyn.web.command",
 ]

@@ -21,6 +21,8 @@ def register(sub) -> None:
     d.add_argument("--json", action="store_true",
                    help="print one JSON object: q, qd, qdd, parameters, form, D, C, "
                         "coriolis_matrix, G, friction, tau (see docs/cli.md)")
+    d.add_argument("--lang", choices=["en", "tr"],
+                   help="the robot's name in this language where the file gives one per language")
     d.add_argument("--numeric", action="store_true",
                    help="substitute the file's values (and --set) before deriving")
     d.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
@@ -63,7 +65,7 @@ def cmd_derive(args) -> int:
                   file=sys.stderr)
     model = derive_model(robot, args.method)
     if args.json:
-        print(json.dumps(model.to_json(), indent=2, ensure_ascii=False))
+        print(json.dumps(model.to_json(args.lang), indent=2, ensure_ascii=False))
     else:
         print(model)
     return 0
