@@ -1,7 +1,7 @@
 """The `robodyn` command: argument parsing and exit codes only; the work is in the library.
 
-Exit status: 0 success, 1 a simulation that failed, 2 bad input (message on stderr, no
-traceback, nothing written), 130 interrupted.
+Exit status: 0 success, 1 a simulation that failed or a check with wrong answers, 2 bad
+input (message on stderr, no traceback, nothing written), 130 interrupted.
 """
 from __future__ import annotations
 
@@ -55,8 +55,9 @@ def build_parser() -> argparse.ArgumentParser:
         "Robot dynamics workbench: tau = D(q) qdd + C(q, qd) + G(q) + b(qd), "
         "derived in the textbook's notation, evaluated, reported. Units are SI: "
         "rad or m per joint type, rad/s, N·m or N, s, kg."),
-        epilog="Exit status: 0 success, 1 a simulation that failed, 2 bad input, "
-               "130 interrupted. `robodyn COMMAND --help` describes each command.")
+        epilog="Exit status: 0 success, 1 a simulation that failed or a check with wrong "
+               "answers, 2 bad input, 130 interrupted. `robodyn COMMAND --help` describes "
+               "each command; the repository's docs/cli.md describes all of them.")
     p.add_argument("--version", action="version", version=f"robodyn {__version__}",
                    help="print the version and exit")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")

@@ -12,15 +12,18 @@ EXIT_WRONG = 1
 
 
 def register(sub) -> None:
+    from . import helptext       # one wording of the shared help texts
     c = sub.add_parser(
         "check", help="check hand-derived D, C, G, tau (and the book's steps) entry by entry",
         description="ANSWERS is a YAML file of KEY: expression (D11, C1, N12, G1, b1, tau1, "
                     "h2 as a 4-vector, A1, B1, J1 as matrices, D_1 link 1's share of D, c1 the "
                     "coupling matrix of joint 1, c1_23, I1, T0_2, T1_2) in the robot file's "
                     "expression syntax (theta1_d, d3_dd); 'shorthand: true' reads c1, s2, c12.")
-    c.add_argument("robot", help="robot file (YAML) or the name of a shipped model")
-    c.add_argument("answers", help="YAML file of answers")
-    c.add_argument("--lang", default="en", choices=["en", "tr"])
+    c.add_argument("robot", help=helptext.ROBOT)
+    c.add_argument("answers", help="YAML file of answers: KEY: expression, one per entry")
+    c.add_argument("--lang", default="en", choices=["en", "tr"],
+                   help="language of the verdicts and hints: en (English, default) or tr "
+                        "(Turkish)")
     c.add_argument("--method", default="auto",
                    choices=["auto", "lagrange", "newton-euler"],
                    help="auto: Lagrange-Euler up to 3 joints (every step of the book), "

@@ -16,7 +16,8 @@ def register(sub) -> None:
                                    "file comes from this package).")
     s.add_argument("--host", default="127.0.0.1",
                    help="address to listen on (default 127.0.0.1: this computer only)")
-    s.add_argument("--port", type=int, default=8000)
+    s.add_argument("--port", type=int, default=8000,
+                   help="TCP port to listen on, 0 to 65535 (default 8000)")
     s.add_argument("--time-limit", type=float, default=60.0, metavar="S",
                    help="stop a derivation or simulation after S seconds (default 60)")
     s.add_argument("--max-body", type=int, default=1_000_000, metavar="BYTES",
