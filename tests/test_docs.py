@@ -76,6 +76,12 @@ BAD_FILES = {
     "unknown joint type": "joints:\n  - {type: spherical, link: {mass: 1}}\n",
     "expected 3 values": "joints:\n  - {type: revolute, link: {mass: 1, com: [1, 2]}}\n",
     "cannot parse": "joints:\n  - {type: revolute, a: 'l1 +', link: {mass: 1}}\n",
+    "unknown function": "joints:\n  - {type: revolute, a: 'foo(2)', link: {mass: 1}}\n",
+    "triangle inequality": "joints:\n  - {type: revolute, link: {mass: 1, inertia: [1, 1, 3]}}\n",
+    "no parameter 'zz'": "joints:\n  - {type: revolute, link: {mass: m}}\nvalues: {m: 1, zz: 2}\n",
+    "key 'pi'": "joints:\n  - {type: revolute, link: {mass: m}}\nvalues: {m: 1, pi: 3}\n",
+    "duplicate key": "joints:\n  - {type: revolute, link: {mass: 1}}\n"
+                     "joints:\n  - {type: revolute, link: {mass: 1}}\n",
     "negative mass": "joints:\n  - {type: revolute, link: {mass: -1}}\n",
     "not symmetric": "joints:\n  - {type: revolute, link: {mass: 1, inertia: "
                      "[[1, 0.5, 0], [0, 1, 0], [0, 0, 1]]}}\n",
