@@ -173,6 +173,14 @@ def test_what_it_gives_is_the_books_result():
             "G1": g * (m1 * l1 * c1 + m2 * l1 * c1 + m2 * l2 * c12), "G2": g * m2 * l2 * c12}
     for name, expr in book.items():
         assert sp.expand(readme[name] - expr) == 0, name
+    # tau_i = sum_j D_ij qdd_j + C_i + G_i (no friction in example 1.5.1)
+    qdd = sp.symbols("theta1_dd theta2_dd")
+    D = [[book["D11"], book["D12"]], [book["D12"], book["D22"]]]
+    for i in (0, 1):
+        name = f"tau{i + 1}"
+        if name in readme:
+            expected = D[i][0] * qdd[0] + D[i][1] * qdd[1] + book[f"C{i + 1}"] + book[f"G{i + 1}"]
+            assert sp.expand(readme[name] - expected) == 0, name
 
 
 def test_bad_input_example_is_the_programs_message(tmp_path, monkeypatch, capsys):
