@@ -93,5 +93,6 @@ COMMAND_MODULES = [
     "robodyn.cli.codegen",
     "robodyn.cli.urdf",
     "robodyn.cli.check",
+    "robodyn.cli.identify",
     "robodyn.web.command",
 ]
