@@ -18,13 +18,14 @@ from .common import UserError, load_robot, parse_numbers, parse_sets
 
 
 def register(subparsers) -> None:
+    from . import helptext       # one wording of the shared help texts
     s = subparsers.add_parser(
         "identify", help="base parameters; identify a physical robot file from measured motion",
         description="With --base-parameters: the identifiable combinations of the standard "
                     "inertial parameters. With DATA.csv (t, q_*, optional qd_*/qdd_*, tau_*): "
                     "least-squares base parameters with standard deviations and, by default, a "
                     "physically consistent robot file OUT/identified.yaml.")
-    s.add_argument("robot", help="robot file (YAML) or the name of a shipped model")
+    s.add_argument("robot", help=helptext.ROBOT)
     s.add_argument("data", nargs="?", help="measured motion, CSV in `simulate`'s format")
     s.add_argument("--base-parameters", action="store_true",
                    help="print the base parameters of ROBOT and exit")
@@ -42,7 +43,7 @@ def register(subparsers) -> None:
                         "arm's reach)")
     s.add_argument("--exact", action="store_true",
                    help="base_parameters.csv with exact expressions (slower)")
-    s.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
+    s.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help=helptext.SET)
     s.set_defaults(run=cmd_identify)
 
     e = subparsers.add_parser(
@@ -50,23 +51,28 @@ def register(subparsers) -> None:
         description="A finite Fourier series trajectory minimising the condition number of the "
                     "base regressor within joint and velocity limits; written as simulate's CSV "
                     "(t, q_*, qd_*, tau_*, energy) with a PNG plot beside it.")
-    e.add_argument("robot", help="robot file (YAML) or the name of a shipped model")
-    e.add_argument("-o", "--output", required=True, metavar="traj.csv")
-    e.add_argument("--duration", type=float, default=10.0, metavar="T", help="seconds (default 10)")
+    e.add_argument("robot", help=helptext.ROBOT)
+    e.add_argument("-o", "--output", required=True, metavar="traj.csv",
+                   help="the trajectory CSV to write (its PNG plot goes beside it)")
+    e.add_argument("--duration", type=float, default=10.0, metavar="T",
+                   help="length of the trajectory in s (default 10)")
     e.add_argument("--harmonics", type=int, default=5, metavar="K", help="default 5")
     e.add_argument("--base-frequency", type=float, default=0.1, metavar="F",
                    help="Hz (default 0.1: one period in 10 s)")
-    e.add_argument("--lower", nargs="+", metavar="Q", help="lower joint limits ('none': no limit)")
-    e.add_argument("--upper", nargs="+", metavar="Q", help="upper joint limits ('none': no limit)")
+    e.add_argument("--lower", nargs="+", metavar="Q",
+                   help="lower joint limits, rad or m, one per joint ('none': no limit)")
+    e.add_argument("--upper", nargs="+", metavar="Q",
+                   help="upper joint limits, rad or m, one per joint ('none': no limit)")
     e.add_argument("--velocity-limits", nargs="+", metavar="V",
                    help="|q̇| limits: one value or one per joint (default 2 rad/s, 0.5 m/s)")
     e.add_argument("--rate", type=float, default=200.0, metavar="HZ",
-                   help="samples per second in the CSV (default 200)")
+                   help="samples per second in the CSV, Hz (default 200)")
     e.add_argument("--maxiter", type=int, default=40, metavar="N",
                    help="optimiser iterations (default 40)")
-    e.add_argument("--seed", type=int, default=0)
-    e.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
-    e.add_argument("--no-plot", action="store_true")
+    e.add_argument("--seed", type=int, default=0,
+                   help="seed of the optimiser's random start (default 0: reproducible)")
+    e.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help=helptext.SET)
+    e.add_argument("--no-plot", action="store_true", help="write the CSV only, no PNG plot")
     e.set_defaults(run=cmd_excite)
 
 
