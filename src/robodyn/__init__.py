@@ -18,7 +18,7 @@ from .codegen.compile import compile_model  # noqa: F401  (robot.compile, model.
 from . import report  # noqa: F401  (model.text, model.latex: how a DynamicModel prints)
 from .derive import DynamicModel  # robot.derive(); the name `derive` stays the subpackage
 from .robot import Robot, RobotFileError, from_dict, load_file, loads
-from .sim import simulate
+from .sim import rollout, simulate, sweep
 from .identify import identify  # noqa: E402  (also opens the door robot.base_parameters)
 
 __version__ = "0.1.0"
@@ -44,4 +44,4 @@ def load(source: str | Path, tip: str | None = None, **urdf_options) -> Robot:
 
 
 __all__ = ["load", "loads", "from_dict", "Robot", "DynamicModel", "RobotFileError",
-           "simulate", "identify", "__version__"]
+           "simulate", "rollout", "sweep", "identify", "__version__"]

@@ -12,7 +12,7 @@ import sys
 
 import numpy as np
 
-from .common import EXIT_BAD_INPUT, UserError
+from .common import EXIT_BAD_INPUT, OutputError, UserError
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -26,7 +26,7 @@ def main(argv: list[str] | None = None) -> int:
         # what overflowed; NumPy's own warnings would only precede them as noise
         with np.errstate(all="ignore"):
             return args.run(args)
-    except UserError as exc:
+    except (UserError, OutputError) as exc:
         print(f"robodyn: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except _user_facing_errors() as exc:      # a library's own report of bad input
@@ -90,6 +90,7 @@ COMMAND_MODULES = [
     "robodyn.cli.derive",
     "robodyn.cli.evaluate",
     "robodyn.cli.simulate",
+    "robodyn.cli.sweep",
     "robodyn.cli.codegen",
     "robodyn.cli.urdf",
     "robodyn.cli.check",
