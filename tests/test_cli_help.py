@@ -197,7 +197,8 @@ def test_nothing_points_outside_the_repository():
         files += (ROOT / folder).rglob("*")
     for path in files:
         if (path.is_dir() or path.suffix not in (".py", ".md", ".yaml", ".toml", ".txt", "")
-                or path.name == "test_cli_help.py"):
+                or path.name == "test_cli_help.py"
+                or any(part.endswith(".egg-info") for part in path.parts)):   # pip's copies
             continue
         try:
             text = path.read_text(encoding="utf-8")
