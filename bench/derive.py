@@ -210,7 +210,7 @@ def main() -> None:
               f"{h['cpu']:.2f} s cpu, {h['seconds']:.2f} s wall (not in robodyn's recursive "
               f"form); CPU s per step: {steps}")
     elif not args.sympybotics_python:
-        print("SymPyBotics: not measured (give --sympybotics-python); field notes: ~12 s for the "
+        print("SymPyBotics: not measured (give --sympybotics-python); measured earlier: ~12 s for the "
               "symbolic-inertia PUMA 560, tau/M/C/G code with CSE")
 
 

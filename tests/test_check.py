@@ -1,7 +1,7 @@
 """`robodyn check`: hand-written answers with known mistakes, against values derived by hand.
 
-Right answers are the book's printed results (examples 1.5.1, 1.5.2, errata applied: see
-shared/docs/textbook-notes.md) and a spatial RRR arm whose energy was worked out by hand
+Right answers are the book's printed results (examples 1.5.1, 1.5.2, with the errata found
+by re-deriving them applied) and a spatial RRR arm whose energy was worked out by hand
 (below); each wrong answer carries one known mistake and must get its diagnosis.
 """
 import json

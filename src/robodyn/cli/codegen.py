@@ -11,19 +11,21 @@ LANG_CHOICES = ("c", "python", "octave", "julia")
 
 
 def register(subparsers) -> None:
+    from . import helptext       # one wording of the shared help texts
     p = subparsers.add_parser(
         "codegen", help="generate standalone C, Python, Octave or Julia code of the dynamics",
         description="Write inverse dynamics, mass matrix, Coriolis matrix and vector, gravity, "
                     "friction and forward dynamics as standalone source (common subexpressions "
                     "shared, the robot's numbers folded in) and print the operation counts.")
-    p.add_argument("robot", help="robot file (YAML) or the name of a shipped model")
-    p.add_argument("--lang", default="c", choices=LANG_CHOICES, help="target language (default c)")
+    p.add_argument("robot", help=helptext.ROBOT)
+    p.add_argument("--lang", default="c", choices=LANG_CHOICES,
+                   help="target language: c (default; .h and .c), python, octave (one .m "
+                        "per function) or julia")
     p.add_argument("-o", "--output", required=True, metavar="DIR",
-                   help="folder to write into (created if its parent exists)")
+                   help="folder to write into (created if missing)")
     p.add_argument("--prefix", help="prefix of the function and file names "
                                     "(default: the model's name, e.g. puma560_)")
-    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
-                   help="override a parameter value")
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help=helptext.SET)
     p.add_argument("--route", default="auto", choices=["auto", "recursive", "symbolic"],
                    help="recursive: trace Newton-Euler / CRBA / LDL^T; symbolic: also derive the "
                         "closed form (numbers substituted) and keep, per function, the cheaper; "

@@ -24,7 +24,8 @@ def register(subparsers) -> None:
         description="Run the simulation that the simulate options describe for every "
                     "combination of --param values, each run a Dask task, and write "
                     "OUT/runs.csv (one row per run) and OUT/sweep.png.")
-    s.add_argument("robot", help="robot file (YAML) or the name of a shipped model")
+    from . import helptext       # one wording of the shared help texts
+    s.add_argument("robot", help=helptext.ROBOT)
     s.add_argument("-o", "--output", required=True, metavar="OUT", help="output folder")
     s.add_argument("--param", action="append", default=[], metavar="NAME=VALUES",
                    help="NAME=START:STOP:COUNT or NAME=V1,V2,..; NAME: kp, kd, ki, mass_scale, "
