@@ -449,7 +449,7 @@ class CompiledDynamics(NumericDynamics):
         self.threads = _default_threads() if threads is None else max(1, int(threads))
         self.ops = {k: v["ops"] for k, v in meta["functions"].items()}
         self.unavailable = dict(meta.get("unavailable", {}))
-        self._extra_builder, self._extra = extra, None
+        self._extra_builder, self._extra, self._extra_fast = extra, None, {}
         self._lib = ctypes.CDLL(str(self.library))
         self._c = {}
         for name, info in meta["functions"].items():
@@ -586,13 +586,15 @@ class CompiledDynamics(NumericDynamics):
         return self._extra
 
     def _extra_call(self, name, *arrays):
-        lib = self._extras(name)
-        py = lib._py.get(name)
-        if py is not None and all(a is not None for a in arrays):
+        py = self._extra_fast.get(name)
+        if py is None:
+            lib = self._extras(name)
+            py = self._extra_fast[name] = lib._py.get(name) or False
+        if py and arrays[-1] is not None:
             res = py(*arrays, self.threads)         # float64 arrays of one shape: straight to C
             if res is not None:
                 return res
-        return lib._call(name, *arrays)
+        return self._extras(name)._call(name, *arrays)
 
     def inverse_dynamics_derivatives(self, q, qd, qdd):
         """(∂τ/∂q, ∂τ/∂q̇), each (..., n, n) with [..., i, k] = ∂τ_i/∂x_k (friction included)."""
