@@ -99,6 +99,21 @@ class CheckResult:
                 + "".join(rows) + "</table>")
 
 
+BOOK_FORM_LIMIT = 400        # operations: larger expected values are shown as derived (fast)
+
+
+def _book(alg, value):
+    """The expected value in the book's printed form (cθ1 cθ23, s²θ2), exact; as derived
+    where it is too large to search for that form quickly."""
+    from ..derive.textbook import textbook_form
+    if sp.count_ops(value) > BOOK_FORM_LIMIT:
+        return value
+    try:
+        return textbook_form(value, robot=alg.robot)
+    except (TypeError, ValueError):
+        return value
+
+
 def _text(value):
     if isinstance(value, sp.MatrixBase):
         if value.shape[1] == 1:
@@ -134,12 +149,12 @@ def _check_entry(alg: Algebra, expected: Expected, entry: Entry) -> EntryResult:
     if isinstance(want, sp.MatrixBase):
         return _check_matrix(alg, expected, entry, want)
     if alg.equal(entry.given, want):
-        return EntryResult(entry.key, True, want, entry.given, sp.S.Zero, None)
+        return EntryResult(entry.key, True, _book(alg, want), entry.given, sp.S.Zero, None)
     others = [(k, expected.value(entry.quantity, idx)) for k, idx in _other_keys(entry, alg.robot.n)]
     parts = expected.tau_parts(entry.index[0]) if entry.quantity == "tau" else ()
     hint = diagnose(alg, entry.quantity, entry.given, want, others, parts)
-    return EntryResult(entry.key, False, want, entry.given, _difference(alg, entry.given, want),
-                       hint)
+    return EntryResult(entry.key, False, _book(alg, want), entry.given,
+                       _difference(alg, entry.given, want), hint)
 
 
 def _check_matrix(alg, expected, entry, want) -> EntryResult:
@@ -153,8 +168,8 @@ def _check_matrix(alg, expected, entry, want) -> EntryResult:
                               [_difference(alg, given[rc], want[rc]) if rc in wrong else 0
                                for rc in cells])
     if not wrong:
-        return EntryResult(entry.key, True, want, given, diff, None)
-    return EntryResult(entry.key, False, want, given, diff,
+        return EntryResult(entry.key, True, _book(alg, want), given, diff, None)
+    return EntryResult(entry.key, False, _book(alg, want), given, diff,
                        _matrix_hint(alg, expected, entry, given, want, wrong))
 
 
