@@ -364,3 +364,12 @@ def test_more_bad_robot_files(capsys, tmp_path, body, needle):
 def test_set_overrides_are_checked_like_file_values(capsys):
     code, out, err = run(capsys, "eval", RR, "--q", "0.1", "0.2", "--set", "m1=-1")
     assert code == 2 and "negative mass" in err and "joint 1 (theta1)" in err and out == ""
+
+
+def test_a_missing_optional_extra_is_named(monkeypatch, capsys):
+    """`make demo` installs the package alone: a command that needs an extra says which."""
+    import sys as _sys
+    monkeypatch.setitem(_sys.modules, "uvicorn", None)      # as if not installed
+    assert main(["serve", "--port", "0"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "pip install 'robodyn[web]'" in err

@@ -15,6 +15,12 @@ import numpy as np
 from .common import EXIT_BAD_INPUT, OutputError, UserError
 
 
+# packages of the optional extras (pyproject.toml) a command may need: module -> extra
+OPTIONAL_EXTRAS = {"starlette": "web", "uvicorn": "web", "multipart": "web", "dask": "dask",
+                   "distributed": "dask", "cvxpy": "identify", "clarabel": "identify",
+                   "casadi": "casadi", "jax": "jax", "jaxlib": "jax"}
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -31,6 +37,13 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     except _user_facing_errors() as exc:      # a library's own report of bad input
         print(f"robodyn: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except ModuleNotFoundError as exc:      # an optional extra that is not installed
+        extra = OPTIONAL_EXTRAS.get((exc.name or "").split(".")[0])
+        if extra is None:
+            raise
+        print(f"robodyn: error: this needs the optional package {exc.name}: "
+              f"pip install 'robodyn[{extra}]'", file=sys.stderr)
         return EXIT_BAD_INPUT
     except BrokenPipeError:
         return 0
