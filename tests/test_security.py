@@ -415,3 +415,10 @@ def test_json_reads_back_to_the_same_numbers(cwd, capsys, source, method):
     tau = evaluate_json(data, robot, q, qd, qdd)
     np.testing.assert_allclose(tau, robot.numeric().inverse_dynamics(q, qd, qdd), rtol=1e-9,
                                atol=1e-12)
+
+
+def test_parameter_names_with_an_underscore_are_refused(tmp_path):
+    """`__import__` would be a plain symbol, but a consumer evaluating robodyn's JSON text in
+    Python would find the builtin: names starting with `_` are robodyn's and Python's own."""
+    with pytest.raises(robodyn.RobotFileError, match="underscore"):
+        robodyn.loads("joints: [{type: revolute, link: {mass: '__import__'}}]")

@@ -62,7 +62,9 @@ class SymbolicNumeric(NumericDynamics):
             code = [compile(x, "<robodyn>", "eval") for x in strings]
 
             def f(*arrays):
-                env = {**TEXT_FUNCTIONS, **self.values}
+                # our own text of the model (names the parser accepted), evaluated with no
+                # builtins at all: nothing but the model's names and these functions exist
+                env = {"__builtins__": {}, **TEXT_FUNCTIONS, **self.values}
                 for group, a in zip(names, arrays):
                     env.update((name, a[..., k]) for k, name in enumerate(group))
                 batch = np.broadcast_shapes(*(a.shape[:-1] for a in arrays))

@@ -321,6 +321,9 @@ class _Parser:
             if name in RESERVED:
                 self.fail("parameters", f"the name {name!r} is a function robodyn writes into "
                           "its output; rename the parameter")
+            if name.startswith("_"):
+                self.fail("parameters", f"the name {excerpt(name)} starts with an underscore: "
+                          "those are robodyn's own names (and Python's); rename the parameter")
             if keyword.iskeyword(name) and name + "_" in every:
                 self.fail("parameters", f"{name!r} is a Python keyword, written {name}_ in "
                           f"JSON, and {name}_ is also a name of this robot; rename one")
