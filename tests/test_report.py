@@ -13,6 +13,7 @@ import pytest
 import sympy as sp
 
 import robodyn
+from test_textbook_forms import ELBOW, STANFORD_RRP
 from tools import require
 from robodyn.derive.model import DynamicModel
 from robodyn.derive.steps import Derivation
@@ -416,39 +417,8 @@ def test_recursive_form_report_other_formats(panda_recursive):
 
 # -- reports that fit the page: every shipped model and two spatial arms --------------
 
-SPATIAL = {
-    "elbow": """
-name: 3R elbow arm
-convention: modified
-gravity: [0, 0, -g]
-joints:
-  - {name: theta1, type: revolute, link: {mass: m1, inertia: {xx: Ixx1, yy: Iyy1, zz: Izz1}}}
-  - name: theta2
-    type: revolute
-    alpha: pi/2
-    link: {mass: m2, com: [lc2, 0, 0], inertia: {xx: Ixx2, yy: Iyy2, zz: Izz2}}
-  - name: theta3
-    type: revolute
-    a: L2
-    link: {mass: m3, com: [lc3, 0, 0], inertia: {xx: Ixx3, yy: Iyy3, zz: Izz3}}
-""",
-    "stanford_rrp": """
-name: Stanford-type RRP arm
-convention: modified
-gravity: [0, 0, -g]
-joints:
-  - {name: theta1, type: revolute, link: {mass: m1, inertia: {xx: Ixx1, yy: Iyy1, zz: Izz1}}}
-  - name: theta2
-    type: revolute
-    alpha: -pi/2
-    d: d2
-    link: {mass: m2, inertia: {xx: Ixx2, yy: Iyy2, zz: Izz2}}
-  - name: d3
-    type: prismatic
-    alpha: pi/2
-    link: {mass: m3, com: [0, 0, -lc3], inertia: {xx: Ixx3, yy: Iyy3, zz: Izz3}}
-""",
-}
+# the two spatial arms of the textbook-form tests (their forms are derived by hand there)
+SPATIAL = {"elbow": ELBOW, "stanford_rrp": STANFORD_RRP}
 SHIPPED = ("rr_planar", "rpp_cylindrical", "rrp_scara", "puma560", "stanford", "ur5",
            "ur5_urdf", "panda")
 _DERIVED: dict = {}
