@@ -32,7 +32,7 @@ import sympy as sp
 from ..robot.frames import split_transform, tool_transform
 from ..robot.model import REVOLUTE, Robot
 from .scalars import add, dual_sincos, mul, sub
-from .vec3 import congruence, matvec, mattvec
+from .vec3 import congruence, matvec, mattvec, skew_squared
 
 
 @dataclass(frozen=True)
@@ -60,12 +60,6 @@ class Options:
     u_matrix: bool = True
 
 
-def _skew2(c):
-    """[c]×² = c cᵀ − |c|² 1."""
-    n2 = c[0] ** 2 + c[1] ** 2 + c[2] ** 2
-    return [[c[r] * c[k] - (n2 if r == k else 0) for k in range(3)] for r in range(3)]
-
-
 @dataclass
 class Chain:
     """The exact joint-frame constants of a robot (SymPy expressions, nested lists)."""
@@ -76,7 +70,6 @@ class Chain:
     X_p: list          # n x 3
     mass: list         # n
     com: list          # n x 3, centre of mass in J_i
-    inertia_c: list    # n x 3 x 3, about the COM, J_i axes
     h: list            # n x 3, first moment m c in J_i
     inertia_o: list    # n x 3 x 3, about the origin of J_i
     armature: list
@@ -93,7 +86,7 @@ class Chain:
             return [[m[r, c] for c in range(m.shape[1])] for r in range(m.shape[0])]
 
         n = robot.n
-        X_R, X_p, mass, com, Ic, h, Io, after_all = [], [], [], [], [], [], [], []
+        X_R, X_p, mass, com, h, Io, after_all = [], [], [], [], [], [], []
         after_prev = sp.eye(4)
         for joint in robot.joints:
             before, after = split_transform(joint, robot.convention)
@@ -110,13 +103,12 @@ class Chain:
             # (not expanded: each scalar kind does its own arithmetic on them, exactly)
             cl = list(c)
             com.append(cl)
-            Ic.append([[I[r, k] for k in range(3)] for r in range(3)])
             mass.append(m)
             h.append([m * x for x in cl])
-            s2 = _skew2(cl)
+            s2 = skew_squared(cl)
             Io.append([[I[r, k] - m * s2[r][k] for k in range(3)] for r in range(3)])
         return cls(robot=robot, n=n, revolute=tuple(j.type == REVOLUTE for j in robot.joints),
-                   X_R=X_R, X_p=X_p, mass=mass, com=com, inertia_c=Ic, h=h, inertia_o=Io,
+                   X_R=X_R, X_p=X_p, mass=mass, com=com, h=h, inertia_o=Io,
                    armature=[sp.sympify(j.armature) for j in robot.joints],
                    viscous=[sp.sympify(j.viscous) for j in robot.joints],
                    coulomb=[sp.sympify(j.coulomb) for j in robot.joints],

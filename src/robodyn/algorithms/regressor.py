@@ -21,8 +21,8 @@ from __future__ import annotations
 import sympy as sp
 
 from .rnea import friction, rnea
-from .scalars import LinearForm, add, is_zero, mul, sub
-from .vec3 import dot, matvec
+from .scalars import LinearForm, add, mul, sub
+from .vec3 import dot, matvec, skew_squared
 
 LINK_PARAMETERS = ("m", "mx", "my", "mz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")
 _I_INDEX = {(0, 0): 4, (0, 1): 5, (1, 1): 6, (0, 2): 7, (1, 2): 8, (2, 2): 9}
@@ -69,11 +69,6 @@ def standard_parameters(robot, values=None, numeric: bool = True):
     return names, np.array([float(sp.sympify(v).xreplace(table)) for v in pi])
 
 
-def _cross_matrix_sq(d):
-    n2 = add(add(mul(d[0], d[0]), mul(d[1], d[1])), mul(d[2], d[2]))
-    return [[sub(mul(d[r], d[k]), n2 if r == k else 0) for k in range(3)] for r in range(3)]
-
-
 def _linear_chain(chain):
     """`chain` with every inertial parameter a LinearForm over the regressor's columns."""
     layout = parameter_layout(chain.exact)
@@ -93,7 +88,7 @@ def _linear_chain(chain):
         RI = [[dot(AR[r], [Ii[k][c] for k in range(3)]) for c in range(3)] for r in range(3)]
         IJ = [[dot(RI[r], AR[c]) for c in range(3)] for r in range(3)]
         hd = dot(h1, d)
-        d2 = _cross_matrix_sq(d)
+        d2 = skew_squared(d)
         for r in range(3):
             for c in range(3):
                 shift = add(mul(d[r], h1[c]), mul(h1[r], d[c]))

@@ -38,10 +38,6 @@ def is_zero(x) -> bool:
     return False
 
 
-def is_one(x) -> bool:
-    return isinstance(x, numbers.Number) and x == 1
-
-
 def mul(a, b):
     """a·b, skipping exact zeros and ones (the result of a skipped product is the int 0)."""
     ta, tb = type(a), type(b)

@@ -1,7 +1,7 @@
 """3-vectors and 3x3 matrices as Python lists of scalars, skipping exact zeros and ones."""
 from __future__ import annotations
 
-from .scalars import add, is_zero, mul, sub
+from .scalars import add, mul, sub
 
 
 def vadd(*vs):
@@ -52,9 +52,11 @@ def congruence(R, I):
     return out
 
 
+def skew_squared(c):
+    """[c]×² = c cᵀ − |c|² 1."""
+    n2 = dot(c, c)
+    return [[sub(mul(c[r], c[k]), n2 if r == k else 0) for k in range(3)] for r in range(3)]
+
+
 def zeros(n: int) -> list:
     return [0] * n
-
-
-def all_zero(v) -> bool:
-    return all(is_zero(x) for x in v)

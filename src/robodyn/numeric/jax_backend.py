@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import types
 
-import sympy as sp
 
 from .. import algorithms as alg
 from ..algorithms.chain import Chain, ScalarKind
@@ -34,13 +33,11 @@ class JaxModel:
         table = known_values(robot, values)
         free = [p for p in robot.parameters if p not in table]
         self.parameters = [p.name for p in free]
-        numbers = {k: sp.Float(v) for k, v in table.items()}
         exact = Chain.from_robot(robot.subs({k: v for k, v in table.items()}, use_file_values=False))
         ops = types.SimpleNamespace(sin=jnp.sin, cos=jnp.cos, tan=jnp.tan, sqrt=jnp.sqrt,
                                     exp=jnp.exp, log=jnp.log, asin=jnp.arcsin, acos=jnp.arccos,
                                     atan=jnp.arctan, atan2=jnp.arctan2, abs=jnp.abs,
                                     sign=jnp.sign, pow=jnp.power)
-        del numbers
 
         def chain_for(p):
             symbols = {s: p[k] for k, s in enumerate(free)}
